@@ -155,3 +155,58 @@ fn numerical_failure_names_time_and_states_and_keeps_results() {
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
     assert!(summary.contains("failed"), "{summary}");
 }
+
+/// Issue 4 item 8: a case built to derail. The seed's single wheelset (shipped model), centred,
+/// is pushed sideways by a force ramped up to 20 kN over 1 s — far above what its own
+/// 19.6 kN weight can hold — until the flanging wheel's Y/Q reaches Nadal's limit
+/// (flange angle of the profile, μ = 0.4). The run must stop there with a message naming
+/// the element, the wheel and the limit, exit code 3, and keep the results up to the stop.
+#[test]
+fn derailment_event_stops_a_wheelset_pushed_onto_its_flange() {
+    let shipped = std::fs::read_to_string(common::repo().join("models/examples/wheelset.yaml"))
+        .expect("shipped wheelset model");
+    let push = "\n  - {name: push, type: force_law, from: ground, to: ws, direction: y, \
+                force: \"20000 * min(t / 1.0, 1)\"}\n\noutputs:";
+    assert!(shipped.contains("\noutputs:") && shipped.contains("  ws.y: 0.005\n"));
+    let model =
+        shipped
+            .replacen("\noutputs:", push, 1)
+            .replacen("  ws.y: 0.005\n", "  ws.y: 0\n", 1);
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("derail.yaml");
+    std::fs::write(&p, model).unwrap();
+    let out = dir.path().join("out");
+    let o = engine(&["run", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let err = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("contact: derailment quotient Y/Q of the right wheel above"),
+        "{err}"
+    );
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(
+        summary.contains("\"status\": \"failed: stopped at t =") && summary.contains("derailment"),
+        "{summary}"
+    );
+    // the results up to the stop are kept, and the last sample is close to the limit
+    let csv = std::fs::read_to_string(out.join("channels.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| h.starts_with("contact.right.YQ"))
+        .unwrap_or_else(|| panic!("no Y/Q channel in {header:?}"));
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!(csv.lines().count() > 10, "results before the stop are kept");
+    assert!(
+        last[0] > 0.05 && last[col] > 0.9,
+        "stopped at t = {} with Y/Q = {}",
+        last[0],
+        last[col]
+    );
+}
