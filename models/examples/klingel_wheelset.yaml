@@ -26,8 +26,10 @@ parameters:
   flange_back: 1.360  # m, EN 13715 (taping lines 1500 mm apart)
   gauge: 1.435        # m, nominal gauge (EN 13848-1)
   # Factor on Kalker's creep coefficients: Klingel's motion is the limit of infinite creep
-  # coefficients; with ×1000 (f ≈ 1e10 N) the inertia terms, relative m V ω / f ≈ 1e-5, leave
-  # the frequency unchanged to far better than 1 % (the validation note gives the estimate).
+  # coefficients; with ×1000 (f ≈ 1e10 N) the inertia terms, relative m V ω / f ≈ 1e-5, are
+  # negligible. Measured, though: the limit is approached slowly at higher speed (λ = 0.05,
+  # 40 m/s: V/f = 16.252 m at ×100, 16.250 m at ×1000, 16.175 m at ×1e5, against 16.10 m of
+  # the kinematics; at ×1e4 the static equilibrium does not converge) — see stability.klingel.
   creep_scale: 1000
 
 speed: V

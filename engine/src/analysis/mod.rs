@@ -475,7 +475,18 @@ pub fn analyze(ch: &Channels, cfg: &AnalysisConfig) -> Result<AnalysisResults, E
     }
 
     let mut comfort = Vec::new();
+    let record_s = ch.time.last().copied().unwrap_or(0.0) - ch.time.first().copied().unwrap_or(0.0);
     for p in &cfg.comfort {
+        // A short (or stopped) run still gets its spectra and safety; comfort needs a block.
+        if record_s + 0.5 / fs < comfort::EN12299_BLOCK_S {
+            notes.push(format!(
+                "{}: ride comfort not evaluated: the record ({record_s:.2} s) is shorter than one \
+                 {} s block of EN 12299",
+                p.name,
+                comfort::EN12299_BLOCK_S
+            ));
+            continue;
+        }
         let get = |c: &Option<String>| c.as_deref().map(|n| ch.get(n)).transpose();
         let (ax, ay, az) = (get(&p.x)?, get(&p.y)?, get(&p.z)?);
         let wz = |a: Option<&[f64]>, d: Direction| -> Result<Option<f64>, Error> {
@@ -620,6 +631,34 @@ mod tests {
         assert!((c.wz_lateral.unwrap() / wz_y - 1.0).abs() < 3e-3);
         assert!(c.mean.n_mv > 0.0);
         assert!(r.notes.iter().any(|n| n.contains("5 min")));
+    }
+
+    #[test]
+    fn a_record_shorter_than_one_comfort_block_keeps_its_spectra_and_says_why_no_comfort() {
+        let dir = tempfile::tempdir().unwrap();
+        let full = Channels::read(&synthetic_results(dir.path())).unwrap();
+        // the first 4 s of the synthetic run, as a stopped or short run leaves it
+        let n = 4 * 200 + 1;
+        let mut ch = full.clone();
+        ch.time.truncate(n);
+        for c in &mut ch.data {
+            c.truncate(n);
+        }
+        let cfg: AnalysisConfig = serde_json::from_str(
+            r#"{"channels": ["carbody.z"],
+                "comfort": [{"name": "floor", "y": "floor.ay", "z": "floor.az"}]}"#,
+        )
+        .unwrap();
+        let r = analyze(&ch, &cfg).unwrap();
+        assert!(r.comfort.is_empty());
+        assert!(
+            r.notes
+                .iter()
+                .any(|n| n.contains("floor: ride comfort not evaluated") && n.contains("4.00 s")),
+            "{:?}",
+            r.notes
+        );
+        assert_eq!(r.spectra.len(), 1);
     }
 
     #[test]

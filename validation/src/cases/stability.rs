@@ -2,9 +2,11 @@
 //!
 //! - `stability.klingel.modes`: `models/examples/klingel_wheelset.yaml` (cones λ = 0.05 on
 //!   54E1 1:20, creep coefficients ×1000, no suspension), linearised by `engine::stability`
-//!   at 10, 20 and 40 m/s: the wavelength V/f of its kinematic mode against Klingel's
-//!   L = 2π√(r0·b/λe) (Klingel 1883; Wickens 2003 §2; `shared/reference/conicity.md` §1),
-//!   within 1 %. b (half the contact-point distance), r0 and the effective conicity
+//!   at 10 and 40 m/s, and the same wheelset with cones of λ = 0.01 and 0.005: the wavelength
+//!   V/f of its kinematic mode against Klingel's L = 2π√(r0·b/λe) (Klingel 1883; Wickens 2003
+//!   §2; `shared/reference/conicity.md` §1), within 1 %, where that formula is a 1 %
+//!   reference (its neglected roll-rate term √κ − 1 ≤ 0.5 %, i.e. the two low conicities);
+//!   at every conicity against the same kinematics with the roll rate kept, 2π√(κ r0 b/λe). b (half the contact-point distance), r0 and the effective conicity
 //!   λe = ½ dΔr/dy at y = 0 are read from the contact table of the same profiles (geometry
 //!   validated by `conicity.*`); the note gives λe beside the nominal λ.
 //! - `stability.klingel.run` (slow): the same wheelset released from 2 mm and integrated; the
@@ -43,6 +45,8 @@ const SUSPENDED_MODEL: &str = "models/examples/suspended_wheelset_conical.yaml";
 /// radius [m], wheelset mass [kg], spin and yaw inertia [kg m²], axlebox half-distance [m],
 /// stiffness per axlebox longitudinal and lateral [N/m].
 const LAMBDA: f64 = 0.05;
+/// Issue 4: the kinematic wavelength within 1 %.
+const KLINGEL_TOLERANCE: f64 = 0.01;
 const R0: f64 = 0.445;
 const M_W: f64 = 2000.0;
 const I_WY: f64 = 84.0;
@@ -154,29 +158,35 @@ fn kinematic_wavelength(spec: &Spec, v: f64) -> Result<(f64, f64), Error> {
 fn klingel_modes() -> Result<Outcome, Error> {
     let mut checks = Vec::new();
     let mut notes = Vec::new();
-    // the shipped model (λ = 0.05) and a low conicity where the roll term is small
-    for lambda in [LAMBDA, 0.01] {
+    // The shipped model (λ = 0.05) and two low conicities. Klingel's planar kinematics leave
+    // out the roll rate's share of the lateral creepage, which lengthens the wavelength by
+    // √κ − 1 ≈ 0.3 λ: his formula is a 1 % reference only where that neglected term is at most
+    // half the tolerance (λ ≲ 0.015 here); above, it is reported beside the engine, and the
+    // check is against the same kinematics with the roll rate kept.
+    for lambda in [LAMBDA, 0.01, 0.005] {
         let g = geometry(lambda)?;
         let spec = klingel_spec(lambda)?;
         let kappa = roll_rate_factor(&g);
         let (l10, z10) = kinematic_wavelength(&spec, 10.0)?;
         let klingel = klingel_wavelength(&g);
-        let mut c = Check::new(
-            format!("λ = {lambda}: kinematic wavelength V/f at 10 m/s vs Klingel"),
-            l10,
-            klingel,
-            Tolerance::Relative(0.01),
-            "m",
-        );
-        if !c.pass {
-            c = c.with_note(format!(
-                "the engine's lateral creepage includes the axle's roll rate (r0 φ̇, φ = σy on cones), \
-                 which Klingel's planar kinematics neglect: it lengthens the wavelength by \
-                 √κ = {:.4}; see the next check",
-                kappa.sqrt()
+        let neglected = kappa.sqrt() - 1.0;
+        if neglected <= 0.5 * KLINGEL_TOLERANCE {
+            checks.push(Check::new(
+                format!("λ = {lambda}: kinematic wavelength V/f at 10 m/s vs Klingel"),
+                l10,
+                klingel,
+                Tolerance::Relative(KLINGEL_TOLERANCE),
+                "m",
+            ));
+        } else {
+            notes.push(format!(
+                "λ = {lambda}: V/f at 10 m/s = {l10:.3} m against Klingel's planar {klingel:.3} m \
+                 ({:+.2} %): not a check, because the roll-rate term Klingel neglects is \
+                 √κ − 1 = {:.2} % here, more than half the 1 % tolerance; the checks below keep it",
+                100.0 * (l10 / klingel - 1.0),
+                100.0 * neglected
             ));
         }
-        checks.push(c);
         for v in [10.0, 40.0] {
             let (l, z) = if v == 10.0 {
                 (l10, z10)
@@ -189,7 +199,7 @@ fn klingel_modes() -> Result<Outcome, Error> {
                 ),
                 l,
                 klingel * kappa.sqrt(),
-                Tolerance::Relative(0.01),
+                Tolerance::Relative(KLINGEL_TOLERANCE),
                 "m",
             );
             let note = if c.pass {
@@ -208,10 +218,12 @@ fn klingel_modes() -> Result<Outcome, Error> {
     out.notes = notes;
     Ok(out.with_note(
         "the wavelength grows with speed (+0.8 % at λ = 0.05 and +1.3 % at λ = 0.01 from 10 to \
-         40 m/s, about as V²) although it does not change with the creep scale (×100 or ×1000) \
-         or Young's modulus (×100): a term of the engine's 3-D wheelset (roll, gyroscopic and \
-         static spin-creep forces, which the creep scale also multiplies) that the planar \
-         reference lacks; not identified further",
+         40 m/s, about as V²), a term the kinematic reference lacks; not identified. Measured \
+         at λ = 0.05, 40 m/s (V/f against 16.10 m): 16.25 m with the creep scale ×100 and \
+         ×1000, 16.18 m at ×1e5 (at ×1e4 the static equilibrium does not converge); 16.23 m \
+         with the spin inertia Iyy = 1 kg m² (the gyroscopic share ≈ 20 %); 17.83 m with the \
+         mass 20 kg (lighter loads, smaller creep coefficients): the creep limit is not reached \
+         at ×1000 for this speed, so the 40 m/s checks are of the finite-creep wheelset",
     ))
 }
 
@@ -269,7 +281,7 @@ fn klingel_run() -> Result<Outcome, Error> {
             ),
             model.speed * period,
             klingel_wavelength(&g) * kappa.sqrt(),
-            Tolerance::Relative(0.01),
+            Tolerance::Relative(KLINGEL_TOLERANCE),
             "m",
         )
         .with_note(format!("{} upward zero crossings of ws.y", c.len())),
