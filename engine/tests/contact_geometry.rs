@@ -552,3 +552,317 @@ fn en15302_annex_d_delta_r_report() {
         println!("E{case} Δr ours/EN at y = −6…6 mm: {}", row.join(" "));
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Annex D data: what the profile files hold, and how closely they fix the E3 contact jumps
+
+/// The `y z` points [mm] of an Annex D file, in file order (increasing y).
+fn annex_d_points(file: &str) -> Vec<[f64; 2]> {
+    let text = std::fs::read_to_string(data(&format!("en15302/{file}"))).unwrap();
+    text.lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1]]
+        })
+        .collect()
+}
+
+/// Value at `x` of the cubic through the four points nearest `x`.
+fn local_cubic(p: &[[f64; 2]], x: f64) -> f64 {
+    let i = p.partition_point(|q| q[0] < x).clamp(2, p.len() - 2);
+    let idx = i - 2..i + 2;
+    idx.clone()
+        .map(|a| {
+            let l: f64 = idx
+                .clone()
+                .filter(|&b| b != a)
+                .map(|b| (x - p[b][0]) / (p[a][0] - p[b][0]))
+                .product();
+            l * p[a][1]
+        })
+        .sum()
+}
+
+/// Cubic spline through `(x, y)` with not-a-knot end conditions (the third derivative is
+/// continuous at the second and the last-but-one knot).
+struct NotAKnotSpline {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// Second derivatives at the knots.
+    m: Vec<f64>,
+}
+
+impl NotAKnotSpline {
+    fn new(x: &[f64], y: &[f64]) -> Self {
+        let n = x.len();
+        let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
+        // dense system for the second derivatives (n ≤ 136 here)
+        let mut a = vec![vec![0.0; n + 1]; n];
+        a[0][0] = h[1];
+        a[0][1] = -(h[0] + h[1]);
+        a[0][2] = h[0];
+        a[n - 1][n - 3] = h[n - 2];
+        a[n - 1][n - 2] = -(h[n - 3] + h[n - 2]);
+        a[n - 1][n - 1] = h[n - 3];
+        for i in 1..n - 1 {
+            a[i][i - 1] = h[i - 1];
+            a[i][i] = 2.0 * (h[i - 1] + h[i]);
+            a[i][i + 1] = h[i];
+            a[i][n] = 6.0 * ((y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1]);
+        }
+        for c in 0..n {
+            let p = (c..n)
+                .max_by(|&r, &s| a[r][c].abs().total_cmp(&a[s][c].abs()))
+                .unwrap();
+            a.swap(c, p);
+            for r in 0..n {
+                if r != c && a[r][c] != 0.0 {
+                    let f = a[r][c] / a[c][c];
+                    for k in c..=n {
+                        a[r][k] -= f * a[c][k];
+                    }
+                }
+            }
+        }
+        let m = (0..n).map(|i| a[i][n] / a[i][i]).collect();
+        Self {
+            x: x.to_vec(),
+            y: y.to_vec(),
+            m,
+        }
+    }
+
+    fn value(&self, t: f64) -> f64 {
+        let i = (self.x.partition_point(|&k| k <= t).max(1) - 1).min(self.x.len() - 2);
+        let h = self.x[i + 1] - self.x[i];
+        let (a, b) = ((self.x[i + 1] - t) / h, (t - self.x[i]) / h);
+        a * self.y[i]
+            + b * self.y[i + 1]
+            + ((a * a * a - a) * self.m[i] + (b * b * b - b) * self.m[i + 1]) * h * h / 6.0
+    }
+}
+
+/// The five Annex D files (1001 points each, spacing 0.135 mm for the wheels, 0.0715 mm for
+/// the rail) hold no more than a table at **1 mm** spacing with values to **0.001 mm**: the
+/// not-a-knot cubic spline through the knots y = −70, −69, …, 65 mm (wheels) and y = −32.5,
+/// −32, −31, …, 39 mm (rail), with the knot values rounded to 0.001 mm, reproduces every file
+/// point to the file's own last digit. The knot values are read off the files by a local cubic
+/// (they land within 0.15 µm of a multiple of 0.001 mm before rounding). So whatever the
+/// profiles are between those knots is the transcriber's spline, not the standard's data.
+#[test]
+fn en15302_annex_d_profile_files_are_splines_through_a_1_mm_table() {
+    let rail_knots: Vec<f64> = std::iter::once(-32.5)
+        .chain((-32..=39).map(f64::from))
+        .collect();
+    let wheel_knots: Vec<f64> = (-70..=65).map(f64::from).collect();
+    let files = [
+        ("rail_S-UIC519-A.dat", &rail_knots),
+        ("wheel_R-UIC519-A.dat", &wheel_knots),
+        ("wheel_R-UIC519-B.dat", &wheel_knots),
+        ("wheel_R-UIC519-H.dat", &wheel_knots),
+        ("wheel_R-UIC519-I.dat", &wheel_knots),
+    ];
+    for (file, knots) in files {
+        let p = annex_d_points(file);
+        let raw: Vec<f64> = knots.iter().map(|&x| local_cubic(&p, x)).collect();
+        let off_digit = raw
+            .iter()
+            .map(|z| (z * 1e3 - (z * 1e3).round()).abs() * 1e-3)
+            .fold(0.0, f64::max);
+        let z: Vec<f64> = raw.iter().map(|z| (z * 1e3).round() * 1e-3).collect();
+        let s = NotAKnotSpline::new(knots, &z);
+        let err = p
+            .iter()
+            .map(|q| (s.value(q[0]) - q[1]).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "{file}: {} knots at 1 mm, values {:.2} µm off 0.001 mm at most; the not-a-knot spline through them reproduces all {} points to {:.2e} mm",
+            knots.len(),
+            off_digit * 1e3,
+            p.len(),
+            err
+        );
+        assert!(
+            off_digit < 0.2e-3,
+            "{file}: knot value {off_digit} mm off the 0.001 mm digits"
+        );
+        // the wheel files carry 6 decimals, the rail file 5 (and A, I 5 in places)
+        assert!(err < 6e-6, "{file}: spline differs by {err} mm");
+    }
+}
+
+/// The E3 chain (wheels H/H, no roll) with variations of its input, for the jump analysis:
+/// smoothing half-widths of wheel and rail [m], a lateral shift of both rails toward the field
+/// side [m], and a lift of the wheel surface (a smaller radius) flange-ward of the kink of
+/// wheel H between its 1:40 tread and its 1:5 flange-root cone [m].
+fn e3_geometry(window: f64, rail_shift: f64, wheel_lift: f64) -> ContactGeometry {
+    use engine::contact::profile::{EN13715_FLANGE_BACK, FitOptions};
+    use engine::contact::profile_io::{ProfileKind, ReadOptions, read_points};
+    let wheel_fit = FitOptions {
+        window,
+        ..FitOptions::wheel()
+    };
+    let rail_fit = FitOptions {
+        window,
+        ..FitOptions::rail()
+    };
+    let mut wp = read_points(
+        &data("en15302/wheel_R-UIC519-H.dat"),
+        ProfileKind::Wheel,
+        &ReadOptions::wheel(ProfileFormat::YzUp),
+    )
+    .unwrap();
+    // wheel H (1 mm table): 1:40 cone z = 0.025·s, 1:5 cone z = 0.2·s + 1.79 mm; they meet at
+    // s = −1.79/0.175 = −10.229 mm
+    for q in &mut wp.points {
+        if q[0] < -1.79e-3 / 0.175 {
+            q[1] -= wheel_lift;
+        }
+    }
+    let wheel = WheelProfile::from_points("R-UIC519-H", &wp, EN13715_FLANGE_BACK, &wheel_fit)
+        .unwrap();
+    let mut rp = read_points(
+        &data("en15302/rail_S-UIC519-A.dat"),
+        ProfileKind::Rail,
+        &ReadOptions::rail(ProfileFormat::YzUp),
+    )
+    .unwrap();
+    for q in &mut rp.points {
+        q[0] += rail_shift;
+    }
+    let rail = RailProfile::from_points("S-UIC519-A", rp, window);
+    let mut setup = annex_d_setup(3, false);
+    setup.wheels = [wheel.clone(), wheel];
+    setup.rails = [rail.clone(), rail];
+    setup.rail_fit = rail_fit;
+    ContactGeometry::new(&setup).unwrap()
+}
+
+/// Displacement [m] (engine convention: toward the left rail) in [lo, hi] at which the left
+/// wheel's contact crosses `s_split` on the wheel toward the flange, to 1e-12 m.
+fn contact_jump(g: &ContactGeometry, lo: f64, hi: f64, s_split: f64) -> f64 {
+    let beyond = |y: f64| g.solve(y).unwrap().wheels[LEFT].wheel_s < s_split;
+    assert!(!beyond(lo) && beyond(hi), "no jump across {s_split} m in [{lo}, {hi}] m");
+    let (mut a, mut b) = (lo, hi);
+    while b - a > 1e-12 {
+        let m = 0.5 * (a + b);
+        if beyond(m) {
+            b = m;
+        } else {
+            a = m;
+        }
+    }
+    0.5 * (a + b)
+}
+
+/// The two contact jumps of E3: tread (s ≈ +8 mm) → flange root (s ≈ −19 mm), and flange root
+/// → flange (s ≈ −36 mm) [m].
+fn e3_jumps(g: &ContactGeometry) -> (f64, f64) {
+    (
+        contact_jump(g, 2.4e-3, 2.6e-3, -10e-3),
+        contact_jump(g, 6.6e-3, 6.8e-3, -30e-3),
+    )
+}
+
+/// How closely the Annex D data fix the E3 jumps, against the 0.1 mm grid nodes 2.5 and 6.7 mm
+/// where the Annex E Δr has not jumped yet.
+///
+/// No roll: each wheel is lowered onto its rail, so the jump is where the vertical gaps of two
+/// zones become equal. For a cone of slope k the gap falls by k per unit of y, so the tread →
+/// root jump moves by 1 µm per µm of lateral rail shift and by 1/(0.2 − 0.025) = 5.7 µm per µm
+/// of height between the two cones. The files hold values to 0.001 mm (see
+/// `en15302_annex_d_profile_files_are_splines_through_a_1_mm_table`): each of the four heights
+/// that fix the jump (the two cones' intercepts and the rail's support heights at slopes 0.025
+/// and 0.2) is known to ±0.5 µm, so the jump to ±4 × 0.5 µm / 0.175 = ±11.4 µm.
+#[test]
+fn en15302_annex_d_e3_jump_lies_within_the_data_resolution_of_the_grid_node() {
+    let g = e3_geometry(1e-3, 0.0, 0.0);
+    let (y1, y2) = e3_jumps(&g);
+    let gap = |y: f64| {
+        g.solve(y).unwrap().wheels[LEFT]
+            .secondary
+            .map_or(f64::NAN, |s| s.gap)
+    };
+    println!(
+        "E3 jumps (1 mm smoothing): tread → root at {:.5} mm ({:.2} µm before 2.5 mm; gap of the tread there {:.3} µm), root → flange at {:.5} mm ({:.2} µm before 6.7 mm; gap of the root there {:.3} µm)",
+        y1 * 1e3,
+        (2.5e-3 - y1) * 1e6,
+        gap(2.5e-3) * 1e6,
+        y2 * 1e3,
+        (6.7e-3 - y2) * 1e6,
+        gap(6.7e-3) * 1e6
+    );
+    let resolution = 4.0 * 0.5e-6 / 0.175;
+    assert!(
+        y1 < 2.5e-3 && 2.5e-3 - y1 < resolution,
+        "the tread jump at {y1} m is no longer within the data resolution before 2.5 mm: update the E3 note"
+    );
+    assert!(y2 < 6.7e-3 && 6.7e-3 - y2 < 5e-6, "flange jump at {y2} m");
+
+    // sensitivities, measured through the whole chain
+    let (s1, s2) = e3_jumps(&e3_geometry(1e-3, 1e-6, 0.0));
+    let (l1, _) = e3_jumps(&e3_geometry(1e-3, 0.0, 0.5e-6));
+    println!(
+        "  rails 1 µm further out (gauge +2 µm): jumps move by {:.3} / {:.3} µm; wheel H 0.5 µm higher flange-ward of its 1:40/1:5 kink: tread jump moves by {:.3} µm",
+        (s1 - y1) * 1e6,
+        (s2 - y2) * 1e6,
+        (l1 - y1) * 1e6
+    );
+    assert!(((s1 - y1) - 1e-6).abs() < 0.05e-6 && ((s2 - y2) - 1e-6).abs() < 0.05e-6);
+    assert!(((l1 - y1) - 0.5e-6 / 0.175).abs() < 0.1e-6);
+}
+
+/// Report: the E3 jumps under the smoothing half-widths of the profile fit, and the conicity of
+/// E3 with the rails 5 µm further out (a gauge 0.01 mm wider), which puts the tread jump after
+/// the 2.5 mm node. A sensitivity probe only: no validation uses a shifted rail.
+#[test]
+#[ignore = "report figures: E3 jump sensitivity (run with --ignored --nocapture)"]
+fn en15302_annex_d_e3_jump_sensitivity_report() {
+    let ours = annex_d_table(3, false).delta_r_function().unwrap();
+    let en = DeltaRFunction::read(&data("en15302/E3_delta_r.csv"), DeltaRConvention::En15302)
+        .unwrap();
+    let row: Vec<String> = (23..=28)
+        .chain(65..=68)
+        .map(|k| {
+            let y = f64::from(k) * 1e-4;
+            format!(
+                "{:.1}: {:.4}/{:.4}",
+                y * 1e3,
+                ours.value(y) * 1e3,
+                en.value(y) * 1e3
+            )
+        })
+        .collect();
+    println!("E3 Δr ours/EN [mm] near the jumps: {}", row.join("; "));
+    for w in [0.3e-3, 0.5e-3, 1e-3, 2e-3] {
+        let (y1, y2) = e3_jumps(&e3_geometry(w, 0.0, 0.0));
+        println!(
+            "E3 smoothing half-width {:.1} mm: tread → root jump at {:.5} mm, root → flange at {:.5} mm",
+            w * 1e3,
+            y1 * 1e3,
+            y2 * 1e3
+        );
+    }
+    for shift in [5e-6, -5e-6] {
+        let g = e3_geometry(1e-3, shift, 0.0);
+        let (y1, y2) = e3_jumps(&g);
+        println!(
+            "E3 rails shifted {:+.0} µm (gauge {:+.3} mm): jumps at {:.5} / {:.5} mm",
+            shift * 1e6,
+            2.0 * shift * 1e3,
+            y1 * 1e3,
+            y2 * 1e3
+        );
+        let t = ContactTable::compute(&g, &LateralGrid::new(-0.0072, 0.0072, 1e-4).unwrap())
+            .unwrap();
+        let c = check_against_reference(
+            3,
+            &t.delta_r_function().unwrap(),
+            &format!("E3 probe, rails {:+.0} µm", shift * 1e6),
+        );
+        for f in &c.failures {
+            println!("  outside the limits: {f}");
+        }
+    }
+}
