@@ -288,12 +288,14 @@ fn en15302_annex_d_chain_e1() {
 fn en15302_annex_d_chain_e2() {
     annex_d_chain(2, &[]);
 }
-/// E3 (wheels H/H): our contact jump from tread to flange root lies at y = 2.4996 mm, 4 µm
+/// E3 (wheels H/H): our contact jump from tread to flange root lies at y = 2.49588 mm, 4.1 µm
 /// before the grid node at 2.5 mm, where the Annex E Δr table has not jumped yet (0.125 mm;
 /// ours 2.386 mm). With Δr linear between 0.1 mm samples the jump moves by a whole step and
 /// the conicity at the amplitudes whose turning points reach the next steps (2.5–2.7 mm) rises
-/// above the limits; likewise at 6.7 mm for the flange jump at 6.8 mm. Not tuned away: see
-/// `validation/contact_geometry.md`.
+/// above the limits; likewise at 6.7 mm for the flange jump 1.0 µm before the 6.7 mm node. Both
+/// are below what the Annex D data resolve (see
+/// `en15302_annex_d_e3_jump_lies_within_the_data_resolution_of_the_grid_node`). Not tuned away:
+/// see `validation/contact_geometry.md` §2.
 const E3_KNOWN_OUTSIDE: &[f64] = &[2.5, 2.6, 2.7, 6.7];
 
 #[test]
@@ -697,6 +699,22 @@ fn en15302_annex_d_profile_files_are_splines_through_a_1_mm_table() {
 /// side [m], and a lift of the wheel surface (a smaller radius) flange-ward of the kink of
 /// wheel H between its 1:40 tread and its 1:5 flange-root cone [m].
 fn e3_geometry(window: f64, rail_shift: f64, wheel_lift: f64) -> ContactGeometry {
+    e3_geometry_from(
+        &data("en15302/wheel_R-UIC519-H.dat"),
+        &data("en15302/rail_S-UIC519-A.dat"),
+        window,
+        rail_shift,
+        wheel_lift,
+    )
+}
+
+fn e3_geometry_from(
+    wheel_file: &Path,
+    rail_file: &Path,
+    window: f64,
+    rail_shift: f64,
+    wheel_lift: f64,
+) -> ContactGeometry {
     use engine::contact::profile::{EN13715_FLANGE_BACK, FitOptions};
     use engine::contact::profile_io::{ProfileKind, ReadOptions, read_points};
     let wheel_fit = FitOptions {
@@ -708,7 +726,7 @@ fn e3_geometry(window: f64, rail_shift: f64, wheel_lift: f64) -> ContactGeometry
         ..FitOptions::rail()
     };
     let mut wp = read_points(
-        &data("en15302/wheel_R-UIC519-H.dat"),
+        wheel_file,
         ProfileKind::Wheel,
         &ReadOptions::wheel(ProfileFormat::YzUp),
     )
@@ -720,10 +738,10 @@ fn e3_geometry(window: f64, rail_shift: f64, wheel_lift: f64) -> ContactGeometry
             q[1] -= wheel_lift;
         }
     }
-    let wheel = WheelProfile::from_points("R-UIC519-H", &wp, EN13715_FLANGE_BACK, &wheel_fit)
-        .unwrap();
+    let wheel =
+        WheelProfile::from_points("R-UIC519-H", &wp, EN13715_FLANGE_BACK, &wheel_fit).unwrap();
     let mut rp = read_points(
-        &data("en15302/rail_S-UIC519-A.dat"),
+        rail_file,
         ProfileKind::Rail,
         &ReadOptions::rail(ProfileFormat::YzUp),
     )
@@ -743,7 +761,10 @@ fn e3_geometry(window: f64, rail_shift: f64, wheel_lift: f64) -> ContactGeometry
 /// wheel's contact crosses `s_split` on the wheel toward the flange, to 1e-12 m.
 fn contact_jump(g: &ContactGeometry, lo: f64, hi: f64, s_split: f64) -> f64 {
     let beyond = |y: f64| g.solve(y).unwrap().wheels[LEFT].wheel_s < s_split;
-    assert!(!beyond(lo) && beyond(hi), "no jump across {s_split} m in [{lo}, {hi}] m");
+    assert!(
+        !beyond(lo) && beyond(hi),
+        "no jump across {s_split} m in [{lo}, {hi}] m"
+    );
     let (mut a, mut b) = (lo, hi);
     while b - a > 1e-12 {
         let m = 0.5 * (a + b);
@@ -813,6 +834,75 @@ fn en15302_annex_d_e3_jump_lies_within_the_data_resolution_of_the_grid_node() {
     assert!(((l1 - y1) - 0.5e-6 / 0.175).abs() < 0.1e-6);
 }
 
+/// The 1 mm knot table behind an Annex D file (see
+/// `en15302_annex_d_profile_files_are_splines_through_a_1_mm_table`).
+fn annex_d_knots(file: &str) -> (Vec<f64>, Vec<f64>) {
+    let p = annex_d_points(file);
+    let x: Vec<f64> = if file.starts_with("rail") {
+        std::iter::once(-32.5)
+            .chain((-32..=39).map(f64::from))
+            .collect()
+    } else {
+        (-70..=65).map(f64::from).collect()
+    };
+    let z = x
+        .iter()
+        .map(|&k| (local_cubic(&p, k) * 1e3).round() * 1e-3)
+        .collect();
+    (x, z)
+}
+
+/// Shape-preserving piecewise cubic Hermite interpolation (Fritsch–Carlson slopes, weighted
+/// harmonic mean; Fritsch & Butland 1984) of `(x, y)` at `t`.
+fn pchip(x: &[f64], y: &[f64], t: f64) -> f64 {
+    let n = x.len();
+    let h = |i: usize| x[i + 1] - x[i];
+    let d = |i: usize| (y[i + 1] - y[i]) / h(i);
+    let slope = |i: usize| -> f64 {
+        if i == 0 {
+            return d(0);
+        }
+        if i == n - 1 {
+            return d(n - 2);
+        }
+        let (d0, d1) = (d(i - 1), d(i));
+        if d0 * d1 <= 0.0 {
+            return 0.0;
+        }
+        let (w1, w2) = (2.0 * h(i) + h(i - 1), h(i) + 2.0 * h(i - 1));
+        (w1 + w2) / (w1 / d0 + w2 / d1)
+    };
+    let i = (x.partition_point(|&k| k <= t).max(1) - 1).min(n - 2);
+    let s = (t - x[i]) / h(i);
+    let (h00, h10) = (
+        2.0 * s.powi(3) - 3.0 * s * s + 1.0,
+        s.powi(3) - 2.0 * s * s + s,
+    );
+    let (h01, h11) = (-2.0 * s.powi(3) + 3.0 * s * s, s.powi(3) - s * s);
+    h00 * y[i] + h10 * h(i) * slope(i) + h01 * y[i + 1] + h11 * h(i) * slope(i + 1)
+}
+
+/// The knot table of an Annex D file resampled every `step` mm by `f`, written to a
+/// temporary `y z` file.
+fn resampled_annex_d(file: &str, step: f64, f: &dyn Fn(&[f64], &[f64], f64) -> f64) -> PathBuf {
+    let (x, z) = annex_d_knots(file);
+    let (lo, hi) = (x[0], x[x.len() - 1]);
+    let n = ((hi - lo) / step).round() as usize;
+    let text: String = (0..=n)
+        .map(|i| {
+            let t = lo + (hi - lo) * i as f64 / n as f64;
+            format!("{t:.6} {:.7}\n", f(&x, &z, t))
+        })
+        .collect();
+    let path = std::env::temp_dir().join(format!(
+        "annex_d_{}_{}_{file}",
+        std::process::id(),
+        step.to_bits()
+    ));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
 /// Report: the E3 jumps under the smoothing half-widths of the profile fit, and the conicity of
 /// E3 with the rails 5 µm further out (a gauge 0.01 mm wider), which puts the tread jump after
 /// the 2.5 mm node. A sensitivity probe only: no validation uses a shifted rail.
@@ -820,8 +910,8 @@ fn en15302_annex_d_e3_jump_lies_within_the_data_resolution_of_the_grid_node() {
 #[ignore = "report figures: E3 jump sensitivity (run with --ignored --nocapture)"]
 fn en15302_annex_d_e3_jump_sensitivity_report() {
     let ours = annex_d_table(3, false).delta_r_function().unwrap();
-    let en = DeltaRFunction::read(&data("en15302/E3_delta_r.csv"), DeltaRConvention::En15302)
-        .unwrap();
+    let en =
+        DeltaRFunction::read(&data("en15302/E3_delta_r.csv"), DeltaRConvention::En15302).unwrap();
     let row: Vec<String> = (23..=28)
         .chain(65..=68)
         .map(|k| {
@@ -844,6 +934,33 @@ fn en15302_annex_d_e3_jump_sensitivity_report() {
             y2 * 1e3
         );
     }
+    // the same 1 mm tables, interpolated by a not-a-knot spline (as the files) and by PCHIP
+    let spline = |x: &[f64], z: &[f64], t: f64| NotAKnotSpline::new(x, z).value(t);
+    let interpolants: [(&str, &dyn Fn(&[f64], &[f64], f64) -> f64); 2] =
+        [("not-a-knot spline", &spline), ("PCHIP", &pchip)];
+    for (name, f) in interpolants {
+        let w = resampled_annex_d("wheel_R-UIC519-H.dat", 0.05, f);
+        let r = resampled_annex_d("rail_S-UIC519-A.dat", 0.025, f);
+        let g = e3_geometry_from(&w, &r, 0.3e-3, 0.0, 0.0);
+        let (y1, y2) = e3_jumps(&g);
+        println!(
+            "E3 from the 1 mm tables by {name} (0.3 mm smoothing): tread → root jump at {:.5} mm, root → flange at {:.5} mm",
+            y1 * 1e3,
+            y2 * 1e3
+        );
+        let t =
+            ContactTable::compute(&g, &LateralGrid::new(-0.0072, 0.0072, 1e-4).unwrap()).unwrap();
+        let c = check_against_reference(
+            3,
+            &t.delta_r_function().unwrap(),
+            &format!("E3 from the 1 mm tables by {name}"),
+        );
+        for f in &c.failures {
+            println!("  outside the limits: {f}");
+        }
+        let _ = std::fs::remove_file(w);
+        let _ = std::fs::remove_file(r);
+    }
     for shift in [5e-6, -5e-6] {
         let g = e3_geometry(1e-3, shift, 0.0);
         let (y1, y2) = e3_jumps(&g);
@@ -854,8 +971,8 @@ fn en15302_annex_d_e3_jump_sensitivity_report() {
             y1 * 1e3,
             y2 * 1e3
         );
-        let t = ContactTable::compute(&g, &LateralGrid::new(-0.0072, 0.0072, 1e-4).unwrap())
-            .unwrap();
+        let t =
+            ContactTable::compute(&g, &LateralGrid::new(-0.0072, 0.0072, 1e-4).unwrap()).unwrap();
         let c = check_against_reference(
             3,
             &t.delta_r_function().unwrap(),

@@ -188,12 +188,15 @@ const E3_DOCUMENTED: [(f64, &str); 4] = [
     (2.7, E3_TREAD_JUMP),
     (6.7, E3_FLANGE_JUMP),
 ];
-const E3_TREAD_JUMP: &str = "investigated: the contact jumps from tread to flange root at \
-     y ≈ 2.496 mm, 4 µm before the 0.1 mm grid node where the Annex E Δr has not jumped yet; \
-     with Δr linear between samples the step is smeared one interval earlier than in the \
-     reference (validation/contact_geometry.md §2). Not tuned away.";
-const E3_FLANGE_JUMP: &str = "investigated: the same grid effect at the flange jump near \
-     y = 6.8 mm (validation/contact_geometry.md §2). Not tuned away.";
+const E3_TREAD_JUMP: &str = "investigated, irreducible with the data: the contact jumps from \
+     tread to flange root at y = 2.49588 mm, 4.1 µm before the 0.1 mm grid node where the Annex E \
+     Δr has not jumped yet (a gap of 0.72 µm decides it); the Annex D files are splines through \
+     a 1 mm table with values to 0.001 mm, which fixes this jump only to ±11.4 µm; with the rails \
+     5 µm further out every amplitude passes (validation/contact_geometry.md §2). Not tuned away.";
+const E3_FLANGE_JUMP: &str = "investigated, irreducible with the data: the flange-root → flange \
+     jump at y = 6.69898 mm lies 1.0 µm before the 6.7 mm node (a gap of 1.05 µm); PCHIP \
+     between the same 1 mm table points puts it at 6.7057 mm (validation/contact_geometry.md §2). \
+     Not tuned away.";
 
 fn annex_d(case: u32) -> Result<Outcome, Error> {
     let combination = combination(case)?;
