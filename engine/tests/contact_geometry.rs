@@ -882,18 +882,21 @@ fn pchip(x: &[f64], y: &[f64], t: f64) -> f64 {
     h00 * y[i] + h10 * h(i) * slope(i) + h01 * y[i + 1] + h11 * h(i) * slope(i + 1)
 }
 
+/// An interpolant of a knot table: `(x, y, t)` → value at t.
+type Interpolant<'a> = &'a dyn Fn(&[f64], &[f64], f64) -> f64;
+
 /// The knot table of an Annex D file resampled every `step` mm by `f`, written to a
 /// temporary `y z` file.
-fn resampled_annex_d(file: &str, step: f64, f: &dyn Fn(&[f64], &[f64], f64) -> f64) -> PathBuf {
+fn resampled_annex_d(file: &str, step: f64, f: Interpolant) -> PathBuf {
     let (x, z) = annex_d_knots(file);
     let (lo, hi) = (x[0], x[x.len() - 1]);
     let n = ((hi - lo) / step).round() as usize;
-    let text: String = (0..=n)
-        .map(|i| {
-            let t = lo + (hi - lo) * i as f64 / n as f64;
-            format!("{t:.6} {:.7}\n", f(&x, &z, t))
-        })
-        .collect();
+    use std::fmt::Write;
+    let mut text = String::new();
+    for i in 0..=n {
+        let t = lo + (hi - lo) * i as f64 / n as f64;
+        writeln!(text, "{t:.6} {:.7}", f(&x, &z, t)).unwrap();
+    }
     let path = std::env::temp_dir().join(format!(
         "annex_d_{}_{}_{file}",
         std::process::id(),
@@ -936,7 +939,7 @@ fn en15302_annex_d_e3_jump_sensitivity_report() {
     }
     // the same 1 mm tables, interpolated by a not-a-knot spline (as the files) and by PCHIP
     let spline = |x: &[f64], z: &[f64], t: f64| NotAKnotSpline::new(x, z).value(t);
-    let interpolants: [(&str, &dyn Fn(&[f64], &[f64], f64) -> f64); 2] =
+    let interpolants: [(&str, Interpolant); 2] =
         [("not-a-knot spline", &spline), ("PCHIP", &pchip)];
     for (name, f) in interpolants {
         let w = resampled_annex_d("wheel_R-UIC519-H.dat", 0.05, f);
