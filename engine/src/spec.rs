@@ -315,7 +315,8 @@ pub struct WheelRailSpec {
     pub wheel: [Option<Spanned<String>>; 2],
     /// Rail profiles `[left, right]`: a built-in name (`54E1`, `60E1`) or a file.
     pub rail: [Option<Spanned<String>>; 2],
-    /// A precomputed contact table (CSV written by `engine contact`) instead of profiles.
+    /// A precomputed contact table instead of profiles: a CSV written by `engine contact`, or
+    /// (extension `.dat`) DYTSI's RSGEO table with its contact mechanics (`contact::dytsi`).
     pub table: Option<Spanned<String>>,
     /// Rail inclination: `1:20`, `1:40`, `none`, or an angle [rad].
     pub inclination: Option<Spanned<String>>,

@@ -18,6 +18,7 @@ const SUBSET: &[&str] = &[
     "track.chord",
     "core.vertical_car",
     "safety",
+    "dytsi",
 ];
 
 fn run_subset() -> Vec<CaseResult> {
@@ -57,6 +58,7 @@ fn ids_are_unique_dotted_and_every_case_has_a_title_and_source() {
         "core.quarter_car.log_decrement",
         "core.vertical_car",
         "safety.nadal",
+        "dytsi.rsgeo_table",
     ] {
         assert!(
             all.iter().any(|c| c.id.starts_with(family)),

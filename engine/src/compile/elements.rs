@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use crate::contact::command::{ProfileOptions, ProfileSource, parse_inclination};
 use crate::contact::creep_force::{ContactMechanics, CreepLaw, PolachParams};
+use crate::contact::dytsi::{RsgeoTable, is_rsgeo_path};
 use crate::contact::element::{NormalContact, TableColumns, WheelRail};
 use crate::contact::fastsim::FastsimGrid;
 use crate::contact::geometry::ContactGeometry;
@@ -345,8 +346,13 @@ impl Ctx<'_> {
             if let Some(c) = self.tables.borrow().get(&key) {
                 c.clone()
             } else {
-                let table = ContactTable::read_csv(&path)?;
-                let c = TableColumns::new(&table);
+                // DYTSI's RSGEO table (`.dat`, geometry and contact mechanics), or a CSV
+                // written by `engine contact`
+                let c = if is_rsgeo_path(&path) {
+                    RsgeoTable::read(&path)?.columns()
+                } else {
+                    TableColumns::new(&ContactTable::read_csv(&path)?)
+                };
                 self.tables.borrow_mut().insert(key, c.clone());
                 c
             }

@@ -32,7 +32,7 @@ use num_dual::{Derivative, DualNum, DualSVec64};
 
 use super::fastsim::{FastsimGrid, Flexibilities, fastsim};
 use super::hertz::{HertzContact, HertzError, HertzTable, Material};
-use super::kalker::KalkerTable;
+use super::kalker::{CreepCoefficients, KalkerCoefficients, KalkerTable};
 
 /// Tangential forces Fx, Fy [N] and spin moment Mz [N·m] on the wheel, in the contact frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -236,11 +236,38 @@ impl ContactMechanics {
         if inp.normal_force.re() <= 0.0 || a.re() <= 0.0 || b.re() <= 0.0 {
             return CreepForces::zero();
         }
+        self.creep_forces_with_coefficients(inp, &self.kalker.coefficients(a, b))
+    }
+
+    /// As [`creep_forces`](Self::creep_forces), with Kalker's coefficients C11, C22, C23, C33
+    /// given instead of taken from Kalker's table at a/b (e.g. tabulated with a precomputed
+    /// contact table; [`crate::contact::dytsi`]).
+    pub fn creep_forces_with_coefficients<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        inp: &CreepInput<D>,
+        c: &KalkerCoefficients<D>,
+    ) -> CreepForces<D> {
+        let (a, b) = (inp.a, inp.b);
+        if inp.normal_force.re() <= 0.0 || a.re() <= 0.0 || b.re() <= 0.0 {
+            return CreepForces::zero();
+        }
         let g = self.material.shear;
         let limit = inp.mu * inp.normal_force;
+        // f11 = G a b C11, f22 = G a b C22, f23 = G (ab)^{3/2} C23, f33 = G (ab)² C33
+        // (Kalker 1967; contact-mechanics.md §4)
+        let dimensional = || {
+            let ab = a * b;
+            let sab = ab.sqrt();
+            CreepCoefficients {
+                f11: ab * c.c11 * g,
+                f22: ab * c.c22 * g,
+                f23: ab * sab * c.c23 * g,
+                f33: ab * ab * c.c33 * g,
+            }
+        };
         match &self.law {
             CreepLaw::KalkerLinear => {
-                let f = self.kalker.creep_coefficients(a, b, g);
+                let f = dimensional();
                 CreepForces {
                     fx: -f.f11 * inp.xi_x,
                     fy: -f.f22 * inp.xi_y - f.f23 * inp.phi,
@@ -251,7 +278,7 @@ impl ContactMechanics {
                 if limit.re() <= 0.0 {
                     return CreepForces::zero();
                 }
-                let f = self.kalker.creep_coefficients(a, b, g);
+                let f = dimensional();
                 let fx = -f.f11 * inp.xi_x;
                 let fy = -f.f22 * inp.xi_y;
                 let eps = saturation_ratio(fx * fx + fy * fy, limit);
@@ -265,7 +292,7 @@ impl ContactMechanics {
                 if limit.re() <= 0.0 {
                     return CreepForces::zero();
                 }
-                let f = self.kalker.creep_coefficients(a, b, g);
+                let f = dimensional();
                 let fx = -f.f11 * inp.xi_x;
                 let fy = -f.f22 * inp.xi_y - f.f23 * inp.phi;
                 let mz = f.f23 * inp.xi_y - f.f33 * inp.phi;
@@ -277,11 +304,10 @@ impl ContactMechanics {
                 }
             }
             CreepLaw::Fastsim(grid) => {
-                let c = self.kalker.coefficients(a, b);
-                let flex = Flexibilities::from_kalker(a, b, g, &c);
+                let flex = Flexibilities::from_kalker(a, b, g, c);
                 fastsim(limit, a, b, inp.xi_x, inp.xi_y, inp.phi, &flex, grid)
             }
-            CreepLaw::Polach(p) => self.polach(inp, limit, p),
+            CreepLaw::Polach(p) => self.polach(inp, limit, p, c),
         }
     }
 
@@ -303,13 +329,13 @@ impl ContactMechanics {
         inp: &CreepInput<D>,
         limit: D,
         p: &PolachParams,
+        c: &KalkerCoefficients<D>,
     ) -> CreepForces<D> {
         if limit.re() <= 0.0 {
             return CreepForces::zero();
         }
         let (a, b) = (inp.a, inp.b);
         let g = self.material.shear;
-        let c = self.kalker.coefficients(a, b);
         let (xi_x, xi_y, phi) = (inp.xi_x, inp.xi_y, inp.phi);
         let ab = a * b;
         let syc = if (xi_y + phi * a).re().abs() > xi_y.re().abs() {

@@ -37,8 +37,9 @@ use std::sync::Arc;
 use nalgebra::{Const, SVector, U1};
 use num_dual::{Derivative, DualSVec64};
 
-use super::creep_force::{ContactInput, ContactMechanics};
+use super::creep_force::{ContactInput, ContactMechanics, CreepInput};
 use super::hertz::{HertzTable, Material};
+use super::kalker::KalkerCoefficients;
 use super::table::ContactTable;
 use crate::diag::Error;
 use crate::expr::{ExternalFn, NodeId, TableFn, TableKind};
@@ -421,6 +422,72 @@ impl ExternalFn for CreepFn {
     }
 }
 
+/// Creep forces with the contact mechanics of a precomputed table: inputs
+/// [N, N0, a0, b0, C11, C22, C23, ξx, ξy, φ], outputs [Fx, Fy, Mz, a, b]. The ellipse is the
+/// tabulated one scaled by Hertz's (N/N0)^{1/3} (a/b, hence C11…C23, do not change with the
+/// load); the creep law gets the tabulated coefficients. No spin moment: such a table has no
+/// C33 (DYTSI leaves the spin moment out, `WheelSetComponent::SHE`).
+#[derive(Debug)]
+struct TabulatedCreepFn {
+    mechanics: Arc<ContactMechanics>,
+    friction: f64,
+    creep_scale: f64,
+}
+
+impl TabulatedCreepFn {
+    fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 10]) -> [D; 5] {
+        let zero = D::zero();
+        if x[0].re() <= 0.0 || x[1].re() <= 0.0 {
+            return [zero; 5];
+        }
+        let ratio = (x[0] / x[1]).cbrt();
+        let (a, b) = (x[2] * ratio, x[3] * ratio);
+        let k = self.creep_scale;
+        let inp = CreepInput {
+            normal_force: x[0],
+            a,
+            b,
+            xi_x: x[7] * k,
+            xi_y: x[8] * k,
+            phi: x[9] * k,
+            mu: D::from(self.friction),
+        };
+        let c = KalkerCoefficients {
+            c11: x[4],
+            c22: x[5],
+            c23: x[6],
+            c33: zero,
+        };
+        let f = self.mechanics.creep_forces_with_coefficients(&inp, &c);
+        [f.fx, f.fy, zero, a, b]
+    }
+}
+
+impl ExternalFn for TabulatedCreepFn {
+    fn name(&self) -> &'static str {
+        "creep_forces_tabulated"
+    }
+    fn n_in(&self) -> usize {
+        10
+    }
+    fn n_out(&self) -> usize {
+        5
+    }
+    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
+        let xs: [f64; 10] = std::array::from_fn(|i| x[i]);
+        match jac {
+            None => out.copy_from_slice(&self.forces(xs)),
+            Some(j) => {
+                let r = self.forces(seeded(xs));
+                for (o, d) in r.iter().enumerate() {
+                    out[o] = d.re;
+                    j[o * 10..o * 10 + 10].copy_from_slice(&gradient(*d));
+                }
+            }
+        }
+    }
+}
+
 /// Columns of a contact table shared by the wheel–rail elements that use it.
 #[derive(Debug, Clone)]
 pub struct TableColumns {
@@ -437,6 +504,24 @@ pub struct TableColumns {
     pub max_gamma: [f64; 2],
     /// Nominal rolling radii [m].
     pub nominal_radius: [f64; 2],
+    /// Contact mechanics tabulated with the geometry (a DYTSI RSGEO table): then the Hertz
+    /// constant, the ellipse and Kalker's coefficients come from these columns instead of
+    /// Hertz and Kalker from the curvatures (which such a table does not have).
+    pub tabulated: Option<TabulatedColumns>,
+}
+
+/// Per-wheel contact mechanics of a precomputed table (`[left, right]`), at the tabulated
+/// quasi-static state: normal force N0 [N] with its approach q0 [m] (so K = N0/q0^{3/2}),
+/// ellipse semi-axes a0 (rolling direction), b0 [m] at N0, Kalker's C11, C22, C23 [-].
+#[derive(Debug, Clone)]
+pub struct TabulatedColumns {
+    pub normal: [Arc<ColumnTable>; 2],
+    pub penetration: [Arc<ColumnTable>; 2],
+    pub semi_a: [Arc<ColumnTable>; 2],
+    pub semi_b: [Arc<ColumnTable>; 2],
+    pub c11: [Arc<ColumnTable>; 2],
+    pub c22: [Arc<ColumnTable>; 2],
+    pub c23: [Arc<ColumnTable>; 2],
 }
 
 impl TableColumns {
@@ -481,6 +566,7 @@ impl TableColumns {
             y_range: (t.grid.y(0), t.grid.y_max()),
             max_gamma,
             nominal_radius: t.info.radius,
+            tabulated: None,
         }
     }
 }
@@ -624,6 +710,13 @@ impl ForceElement for WheelRail {
             friction: self.friction,
             creep_scale: self.creep_scale,
         }));
+        let tab_creep_fn = self.columns.tabulated.as_ref().map(|_| {
+            g.add_func(Arc::new(TabulatedCreepFn {
+                mechanics: Arc::clone(&self.mechanics),
+                friction: self.friction,
+                creep_scale: self.creep_scale,
+            }))
+        });
 
         let dphi = g.sub(phi_r, roll_tab);
         let dz = g.sub(z_tab, z_r);
@@ -639,6 +732,8 @@ impl ForceElement for WheelRail {
         let mut b_curv = [zero; 2];
         let mut k = [zero; 2];
         let mut approach = [zero; 2];
+        // N0, a0, b0, C11, C22, C23 per wheel when the mechanics are tabulated
+        let mut tab_mech = [[zero; 6]; 2];
         for i in 0..2 {
             r[i] = tab(g, &c.radius[i], y_r);
             gamma[i] = tab(g, &c.gamma[i], y_r);
@@ -646,14 +741,31 @@ impl ForceElement for WheelRail {
             l[i] = g.sub(yc[i], y_r);
             cg[i] = g.unary(UnOp::Cos, gamma[i]);
             sg[i] = g.unary(UnOp::Sin, gamma[i]);
-            let kr = tab(g, &c.curvature_rolling[i], y_r);
-            let kl = tab(g, &c.curvature_lateral[i], y_r);
-            a_curv[i] = g.scale(0.5, kr);
-            let b_raw = g.scale(0.5, kl);
-            let bmin = g.constant(B_MIN);
-            b_curv[i] = g.binary(BinOp::Max, b_raw, bmin);
-            let call = g.call_site(hertz_fn, vec![a_curv[i], b_curv[i]]);
-            k[i] = g.call_output(call, 0);
+            if let Some(tm) = &c.tabulated {
+                // tabulated mechanics: K = N0/q0^{3/2} (Hertz through the tabulated state)
+                let n0 = tab(g, &tm.normal[i], y_r);
+                let q0 = tab(g, &tm.penetration[i], y_r);
+                let p = g.constant(1.5);
+                let q15 = g.binary(BinOp::Pow, q0, p);
+                k[i] = g.div(n0, q15);
+                tab_mech[i] = [
+                    n0,
+                    tab(g, &tm.semi_a[i], y_r),
+                    tab(g, &tm.semi_b[i], y_r),
+                    tab(g, &tm.c11[i], y_r),
+                    tab(g, &tm.c22[i], y_r),
+                    tab(g, &tm.c23[i], y_r),
+                ];
+            } else {
+                let kr = tab(g, &c.curvature_rolling[i], y_r);
+                let kl = tab(g, &c.curvature_lateral[i], y_r);
+                a_curv[i] = g.scale(0.5, kr);
+                let b_raw = g.scale(0.5, kl);
+                let bmin = g.constant(B_MIN);
+                b_curv[i] = g.binary(BinOp::Max, b_raw, bmin);
+                let call = g.call_site(hertz_fn, vec![a_curv[i], b_curv[i]]);
+                k[i] = g.call_output(call, 0);
+            }
             // approach along the normal: δn = [(z_tab − z_r) − (φ_r − φ_tab) l] cos γ
             let tilt = g.mul(dphi, l[i]);
             let dv = g.sub(dz, tilt);
@@ -758,10 +870,18 @@ impl ForceElement for WheelRail {
                 let s = g.add(a, b);
                 g.scale(inv_v, s)
             };
-            let call = g.call_site(
-                creep_fn,
-                vec![normal[i], a_curv[i], b_curv[i], xi_x, xi_y, spin],
-            );
+            let call = if let Some(f) = tab_creep_fn {
+                let [n0, a0, b0, c11, c22, c23] = tab_mech[i];
+                g.call_site(
+                    f,
+                    vec![normal[i], n0, a0, b0, c11, c22, c23, xi_x, xi_y, spin],
+                )
+            } else {
+                g.call_site(
+                    creep_fn,
+                    vec![normal[i], a_curv[i], b_curv[i], xi_x, xi_y, spin],
+                )
+            };
             let semi_a = g.call_output(call, 3);
             let semi_b = g.call_output(call, 4);
             let (fx, fy, mz) = if self.creep_forces {

@@ -10,6 +10,8 @@
 //! - [`profile_io`]: readers for Y–Z CSV, SIMPACK `.prw`/`.prr`, MiniProf `.ban`/`.whl`;
 //! - [`geometry`]: the rigid contact search of a wheelset on a track;
 //! - [`table`]: the contact table over the lateral displacement, CSV export and import;
+//! - [`dytsi`]: DYTSI's RSGEO contact table (geometry and contact mechanics), read as a
+//!   precomputed table;
 //! - [`conicity`]: equivalent conicity per EN 15302 (harmonic linearisation, regression);
 //! - [`command`]: the work behind `engine contact` and `engine conicity`.
 //!
@@ -22,6 +24,7 @@
 pub mod command;
 pub mod conicity;
 pub mod creep_force;
+pub mod dytsi;
 pub mod element;
 pub mod fastsim;
 pub mod geometry;

@@ -11,12 +11,14 @@
 //! | [`safety`] | `safety.*` | Nadal's limit |
 //! | [`wheelset`] | `wheelset.*` | Klingel, critical speed, the seed's single wheelset (to come) |
 //! | [`stability`] | `stability.*` | Klingel's kinematic wavelength, critical speed of a suspended wheelset |
+//! | [`dytsi`] | `dytsi.*` | DYTSI's RSGEO contact table (the Cooperrider model's) against physics |
 //!
 //! A new family is a module with a `cases()` function, added to [`all_cases`].
 
 pub mod conicity;
 pub mod contact_mechanics;
 pub mod core;
+pub mod dytsi;
 pub mod en15302;
 pub mod safety;
 pub mod seed;
@@ -38,5 +40,6 @@ pub fn all_cases() -> Vec<Case> {
     v.extend(track::cases());
     v.extend(core::cases());
     v.extend(safety::cases());
+    v.extend(dytsi::cases());
     v
 }
