@@ -79,6 +79,25 @@ fn check_jacobian(m: &engine::model::Model, label: &str) {
                         rel = rel_of(fd_r);
                     }
                 }
+                if rel >= 1e-6 {
+                    // a stencil that straddles a node of a C¹ table (PCHIP columns on a fine
+                    // grid, e.g. DYTSI's 10 µm RSGEO table) has an O(h) error from the jump of
+                    // the second derivative there, which Richardson does not remove: shrink the
+                    // step so the stencil leaves the node's neighbourhood
+                    for s in [0.1, 0.01] {
+                        let (mut gp, mut gm) = (vec![0.0; ns], vec![0.0; ns]);
+                        let mut yy = y.clone();
+                        yy[j] += s * h;
+                        m.eval_rhs(&mut data, t, &yy, &mut gp);
+                        yy[j] = y[j] - s * h;
+                        m.eval_rhs(&mut data, t, &yy, &mut gm);
+                        let fd_s = (gp[i] - gm[i]) / (2.0 * s * h);
+                        if rel_of(fd_s) < rel {
+                            fd = fd_s;
+                            rel = rel_of(fd_s);
+                        }
+                    }
+                }
                 worst = worst.max(rel);
                 assert!(
                     rel < 1e-6,

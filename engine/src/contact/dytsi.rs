@@ -213,24 +213,24 @@ impl RsgeoTable {
         }
         // a uniform grid, increasing
         let step = (t.y[n - 1] - t.y[0]) / (n - 1) as f64;
-        if !(step > 0.0) {
+        if step.is_nan() || step <= 0.0 {
             return Err(at(
                 t.row_lines[1],
                 1,
                 "the lateral displacement (first column) must increase".into(),
             ));
         }
-        for i in 0..n {
+        for (i, (&y, &line)) in t.y.iter().zip(&t.row_lines).enumerate() {
             let expect = t.y[0] + step * i as f64;
-            if (t.y[i] - expect).abs() > 1e-3 * step {
+            if (y - expect).abs() > 1e-3 * step {
+                let col = fields(text.lines().nth(line - 1).unwrap_or(""))
+                    .first()
+                    .map_or(1, |x| x.0);
                 return Err(at(
-                    t.row_lines[i],
-                    fields(text.lines().nth(t.row_lines[i] - 1).unwrap_or(""))
-                        .first()
-                        .map_or(1, |x| x.0),
+                    line,
+                    col,
                     format!(
-                        "the lateral displacement must be a uniform grid: {} m found where {} m was expected (step {} m)",
-                        t.y[i], expect, step
+                        "the lateral displacement must be a uniform grid: {y} m found where {expect} m was expected (step {step} m)"
                     ),
                 ));
             }
@@ -291,11 +291,11 @@ impl RsgeoTable {
         // height and roll of the table's pose: (z + φ l_i) cos γ_i = q0_i for both wheels
         let mut z = Vec::with_capacity(n);
         let mut roll = Vec::with_capacity(n);
-        for k in 0..n {
+        for (k, (&l_left, &l_right)) in arm[0].iter().zip(&arm[1]).enumerate() {
             let p = [0, 1].map(|s| self.penetration[row(s, k as isize - kmax)] / gamma[s][k].cos());
-            let phi = (p[0] - p[1]) / (arm[0][k] - arm[1][k]);
+            let phi = (p[0] - p[1]) / (l_left - l_right);
             roll.push(phi);
-            z.push(p[0] - phi * arm[0][k]);
+            z.push(p[0] - phi * l_left);
         }
         let side = ["left", "right"];
         let col = |name: String, v: Vec<f64>| Arc::new(ColumnTable::new(name, y0, h, v));
