@@ -97,18 +97,29 @@ fn jacobian_matches_central_differences_for_every_shipped_model() {
     let models = shipped_models();
     assert!(models.len() >= 2, "shipped models found: {models:?}");
     for p in models {
-        // KNOWN DISCREPANCY, not hidden: models/cooperrider.yaml (DYTSI's RSGEO table with its
-        // tabulated contact mechanics) differs from the central differences by up to ~2e-6
-        // relative (e.g. ∂ rear.ws1.z acceleration / ∂ rear.ws1.y), above this test's 1e-6,
-        // also with the steps refined to h/100; not yet explained (the finite differences on
-        // the noisy 10 µm table, or a small error of the exact Jacobian). Left out here until
-        // it is investigated; see the Cooperrider helper's report.
+        // The Cooperrider model has its own (ignored) test below, with its known discrepancy.
         if p.ends_with("models/cooperrider.yaml") {
             continue;
         }
         let m = compile_with(&p, &[]);
         check_jacobian(&m, &p.display().to_string());
     }
+}
+
+/// KNOWN DISCREPANCY, open: models/cooperrider.yaml (DYTSI's RSGEO table with its tabulated
+/// contact mechanics) differs from the central differences by up to ~2e-6 relative (e.g.
+/// ∂ rear.ws1.z acceleration / ∂ rear.ws1.y: 8 084 440.6 exact vs 8 084 423.9), above the
+/// 1e-6 of every other shipped model, also with the steps refined to h/100. Not explained yet:
+/// the finite differences on the noisy 10 µm table, or a small error of the exact Jacobian.
+#[test]
+#[ignore = "fails at ~2e-6 relative against 1e-6: the Cooperrider/DYTSI-table Jacobian discrepancy is open (see the doc comment)"]
+fn jacobian_matches_central_differences_for_the_cooperrider_model() {
+    let p = shipped_models()
+        .into_iter()
+        .find(|p| p.ends_with("models/cooperrider.yaml"))
+        .expect("models/cooperrider.yaml is shipped");
+    let m = compile_with(&p, &[]);
+    check_jacobian(&m, &p.display().to_string());
 }
 
 /// A model with every element type, nonlinear bits (bump stops past their clearance, a cubic
