@@ -47,6 +47,15 @@
 //! relative to its peak magnitude, with the model's `atol/rtol` as the floor of that magnitude
 //! (the same floor the integrators' error weights `atol + rtol·|y|` have).
 //!
+//! # How far apart the methods are
+//! Each error-controlled method keeps its local error per step near the tolerance, so its
+//! global error is roughly `0.04–0.14 × steps × tol` on the vertical car: the low-order methods
+//! (tr-bdf2 and the generalized-α family, order 2) take the most steps and sit furthest from
+//! the reference at a given tolerance, and the gap grows as `tol^(−1/(p+1))` towards tight
+//! tolerances (see the tests `vertical_car_agreement_*` and
+//! `vertical_car_tolerance_proportionality_*`). Compare methods at equal error (the
+//! work–precision plot), not at equal tolerance.
+//!
 //! # Wall time
 //! The integration alone is timed (inside `solvers::integrate`; the observer only copies the
 //! state at each output time, channels are evaluated afterwards). A run shorter than
@@ -1483,6 +1492,20 @@ mod tests {
     /// that accumulation. Checked at tol = 1e-4 and at the model's own rtol 1e-6, against the
     /// default reference (bdf at 1e-10, whose own resolution here is ~5e-8 in this measure).
     /// rk4 has no tolerance: its "tolerance" is the step mapping of the module documentation.
+    ///
+    /// Why tr-bdf2 and gen-alpha exceed it at 1e-6 (their tests are ignored, not relaxed):
+    /// the allowance is a fixed multiple of tol, but under error-per-step control the global
+    /// error is the local error (≈ tol) times the number of steps, and a method of order p
+    /// needs `N ∝ tol^(−1/(p+1))` steps, so error/tol grows as `tol^(−1/(p+1))`: ×2.15 per
+    /// decade for order 2, ×1.78 for order 3, ×1.47 for order 5. Measured (`engine compare
+    /// models/examples/vertical_car.yaml --tolerances 1e-3:1e-8`), state error / tol from 1e-3
+    /// to 1e-8: tr-bdf2 15, 28, 72, 160, 330, 692 with 179 … 7668 steps; gen-alpha (ρ∞ = 0.8)
+    /// 25, 52, 114, 242, 529, 1130 with 200 … 8904 steps; esdirk34 5, 10, 18, 39, 67, 132
+    /// (it crosses 100 × tol at 1e-8); bdf 10 … 64. For every method the error is
+    /// 0.04–0.14 × steps × tol at every tolerance, i.e. each step commits about the tolerance
+    /// and the errors add up; the order-2 methods simply take 2–3× the steps of esdirk34 and
+    /// 3× those of bdf at 1e-6 (1629 and 1922 against 773 and 560). That scaling is checked by
+    /// [`assert_tolerance_proportionality`] instead.
     fn assert_agrees_within_tolerance(name: &str) {
         let m = vertical_car();
         let opts = CompareOptions {
@@ -1515,6 +1538,87 @@ mod tests {
         }
     }
 
+    /// Least-squares slope of log10(y) against log10(x).
+    fn log_slope(pts: &[(f64, f64)]) -> f64 {
+        let n = pts.len() as f64;
+        let (lx, ly): (Vec<f64>, Vec<f64>) =
+            pts.iter().map(|(x, y)| (x.log10(), y.log10())).unzip();
+        let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+        let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+        let sxx: f64 = lx.iter().map(|x| (x - mx).powi(2)).sum();
+        sxy / sxx
+    }
+
+    /// Tolerance proportionality of error-per-step control, the behaviour behind the
+    /// agreement ratios of the methods of order 2 (see [`assert_agrees_within_tolerance`]).
+    ///
+    /// A controller that keeps the local error of each step near `tol` with a method of order
+    /// p takes steps `h ∝ tol^(1/(p+1))` (the local error is O(h^(p+1))), so
+    /// `N ∝ tol^(−1/(p+1))` steps, and the global error, the local errors of those N steps
+    /// added up, scales as `N·tol ∝ tol^(p/(p+1))`. Over tol = 1e-4..1e-7 on the vertical car
+    /// the fitted log–log slopes of the state error and of the step count against tol must be
+    /// within 0.1 of p/(p+1) and −1/(p+1). This fails if a method's error estimate or its
+    /// controller exponent does not match its order (an estimate of the wrong power of h moves
+    /// both slopes by more than that).
+    fn assert_tolerance_proportionality(name: &str, order: f64) {
+        let m = vertical_car();
+        let opts = CompareOptions {
+            methods: vec![Method::parse(name).unwrap()],
+            tolerances: vec![1e-4, 1e-5, 1e-6, 1e-7],
+            timing: untimed(),
+            ..CompareOptions::default()
+        };
+        let c = compare(&m, &opts).unwrap();
+        let mut err = Vec::new();
+        let mut steps = Vec::new();
+        for r in &c.runs {
+            let e = r.errors.as_ref().expect("completed");
+            err.push((r.tolerance, e.state_error));
+            steps.push((r.tolerance, r.stats.steps as f64));
+            eprintln!(
+                "{name} tol {:e}: {} steps, state error {:.3e} = {:.1} x tol = {:.3} x steps x tol",
+                r.tolerance,
+                r.stats.steps,
+                e.state_error,
+                e.state_error / r.tolerance,
+                e.state_error / (r.tolerance * r.stats.steps as f64)
+            );
+        }
+        let (se, sn) = (log_slope(&err), log_slope(&steps));
+        let (pe, pn) = (order / (order + 1.0), -1.0 / (order + 1.0));
+        eprintln!(
+            "{name}: error slope {se:.3} (theory {pe:.3}), step slope {sn:.3} (theory {pn:.3})"
+        );
+        assert!(
+            (se - pe).abs() <= 0.1,
+            "{name}: error slope {se:.3}, theory {pe:.3}"
+        );
+        assert!(
+            (sn - pn).abs() <= 0.1,
+            "{name}: step slope {sn:.3}, theory {pn:.3}"
+        );
+    }
+
+    #[test]
+    fn vertical_car_tolerance_proportionality_tr_bdf2() {
+        assert_tolerance_proportionality("tr-bdf2", 2.0);
+    }
+
+    #[test]
+    fn vertical_car_tolerance_proportionality_gen_alpha() {
+        assert_tolerance_proportionality("gen-alpha", 2.0);
+    }
+
+    #[test]
+    fn vertical_car_tolerance_proportionality_esdirk34() {
+        assert_tolerance_proportionality("esdirk34", 3.0);
+    }
+
+    #[test]
+    fn vertical_car_tolerance_proportionality_dopri5() {
+        assert_tolerance_proportionality("dopri5", 5.0);
+    }
+
     #[test]
     fn vertical_car_agreement_bdf() {
         assert_agrees_within_tolerance("bdf");
@@ -1526,7 +1630,7 @@ mod tests {
     }
 
     #[test]
-    #[ignore = "fails: tr-bdf2 at tol 1e-6 has state error 1.3e-4 = 132 x tol (see the issue 6 report)"]
+    #[ignore = "tr-bdf2 (order 2) at tol 1e-6: state error 1.6e-4 = 160 x tol after 1629 steps; legitimate for order 2 under error-per-step control, see assert_agrees_within_tolerance"]
     fn vertical_car_agreement_tr_bdf2() {
         assert_agrees_within_tolerance("tr-bdf2");
     }
@@ -1542,7 +1646,7 @@ mod tests {
     }
 
     #[test]
-    #[ignore = "fails: gen-alpha at tol 1e-6 has state error 2.3e-4 = 233 x tol (see the issue 6 report)"]
+    #[ignore = "gen-alpha (order 2) at tol 1e-6: state error 2.4e-4 = 242 x tol after 1922 steps; legitimate for order 2 under error-per-step control, see assert_agrees_within_tolerance"]
     fn vertical_car_agreement_gen_alpha() {
         assert_agrees_within_tolerance("gen-alpha");
     }

@@ -108,12 +108,28 @@ pub fn equilibrium_with(
             for k in p.col_ptr[c]..p.col_ptr[c + 1] {
                 let r = p.row_idx[k];
                 if row_of[r] != usize::MAX {
+                    // nalgebra's SVD never returns on a NaN or infinite entry: stop here
+                    if !jac[k].is_finite() {
+                        return Err(Error::Numerical(format!(
+                            "static equilibrium: the Jacobian entry of the equation of {} with respect to {} is {} at Newton iteration {it}",
+                            model.state_name(r),
+                            model.state_name(c),
+                            jac[k]
+                        )));
+                    }
                     a[(row_of[r], col_of[c])] = jac[k];
                 }
             }
         }
         let b = DVector::from_iterator(rows.len(), rows.iter().map(|&r| -f[r]));
-        let svd = a.svd(true, true);
+        // an iteration limit as well, so that no matrix can make the SVD loop for ever
+        let svd = a
+            .try_svd(true, true, f64::EPSILON, 1000 * (nu + rows.len()))
+            .ok_or_else(|| {
+                Error::Numerical(format!(
+                    "static equilibrium: the SVD of the Jacobian did not converge at Newton iteration {it}"
+                ))
+            })?;
         let smax = svd.singular_values.max();
         let dx = svd
             .solve(&b, 1e-12 * smax.max(f64::MIN_POSITIVE))
@@ -441,10 +457,13 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, Error> {
 
     if let Some(f) = failure {
         let detail = diagnose(model, f.t, &f.y);
-        let kind = match &f.kind {
+        let mut kind = match &f.kind {
             FailureKind::Stopped(r) => format!("stopped: {r}"),
             _ => f.to_string(),
         };
+        if let Some(i) = f.worst_component {
+            let _ = write!(kind, " ({})", model.state_name(i));
+        }
         return Err(Error::Numerical(format!(
             "integration ended at t = {:.6} s ({kind}); {detail}; results up to t = {last_t:.6} s are in {}",
             f.t,
@@ -544,4 +563,41 @@ pub fn sample(
     )?;
     out.stats = stats;
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn compile(text: &str) -> Model {
+        let src = crate::diag::SourceFile::new("model.yaml", text.to_string());
+        let spec = crate::load::yaml::parse(&src).unwrap_or_else(|e| panic!("{}", e.render()));
+        crate::compile::compile(&spec).unwrap_or_else(|e| panic!("{}", e.render()))
+    }
+
+    /// A Jacobian entry that is NaN while the residual is finite (here d/dd of sqrt(|d|) at
+    /// d = 0, sign(0) / (2 sqrt(0)) = 0 · ∞) used to make the SVD of the Newton step loop for
+    /// ever (nalgebra's `svd` has no iteration limit); the search now stops at once and names
+    /// the equation and the coordinate.
+    #[test]
+    fn a_nan_jacobian_in_the_static_equilibrium_is_an_error_not_a_hang() {
+        let m = compile(
+            "name: m
+bodies:
+  - name: a
+    mass: 100
+    free: [z]
+elements:
+  - {name: s, type: force_law, from: ground, to: a, direction: z, force: \"1e5 * d + 10 * sqrt(abs(d))\"}
+",
+        );
+        let e = static_equilibrium(&m).expect_err("the Jacobian is NaN at d = 0");
+        let msg = e.to_string();
+        assert!(
+            msg.contains("static equilibrium")
+                && msg.contains("NaN")
+                && msg.contains("with respect to a.z"),
+            "{msg}"
+        );
+    }
 }

@@ -221,6 +221,15 @@ fn failure_kind(e: &DiffsolError) -> FailureKind {
     }
 }
 
+/// Keep diffsol's own message as the detail of a step-size collapse (it says which limit
+/// was hit: step too small, error-test failures, Newton failures).
+fn with_detail(mut f: Failure, e: &DiffsolError) -> Failure {
+    if f.kind == FailureKind::StepSizeCollapse {
+        f.detail = Some(format!("diffsol: {e}"));
+    }
+    f
+}
+
 pub(crate) fn integrate<S: OdeSystem + ?Sized>(
     sys: &mut S,
     method: Method,
@@ -268,6 +277,8 @@ pub(crate) fn integrate<S: OdeSystem + ?Sized>(
     }
     let mut problem = builder.build_from_eqn(eqn).map_err(|e| fail_early(&e))?;
     problem.ode_options.max_number_timesteps = settings.max_steps;
+    // diffsol's own minimum step is one absolute number for the whole run; the minimum
+    // relative to t (`driver::min_step_at`) is checked on diffsol's next step in `drive`.
     problem.ode_options.min_timestep = settings.min_step.max(f64::EPSILON);
 
     // Deliver outputs at t0 before any stepping.
@@ -297,26 +308,29 @@ pub(crate) fn integrate<S: OdeSystem + ?Sized>(
             jacobian_evaluations: sh.jacobian_evaluations,
             ..Stats::default()
         };
-        driver::failure(t0, y0, kind, stats, sh.nonfinite.seen.take())
+        with_detail(
+            driver::failure(t0, y0, kind, stats, sh.nonfinite.seen.take()),
+            e,
+        )
     };
     match method {
         Method::Bdf => {
             let solver = problem
                 .bdf::<LS>()
                 .map_err(|e| start_failure(&problem, &e))?;
-            drive(solver, t_end, out)
+            drive(solver, t_end, out, settings)
         }
         Method::Esdirk34 => {
             let solver = problem
                 .esdirk34::<LS>()
                 .map_err(|e| start_failure(&problem, &e))?;
-            drive(solver, t_end, out)
+            drive(solver, t_end, out, settings)
         }
         Method::TrBdf2 => {
             let solver = problem
                 .tr_bdf2::<LS>()
                 .map_err(|e| start_failure(&problem, &e))?;
-            drive(solver, t_end, out)
+            drive(solver, t_end, out, settings)
         }
         _ => unreachable!("not a diffsol method"),
     }
@@ -327,6 +341,7 @@ fn drive<'a, 's: 'a, S, Sol>(
     mut solver: Sol,
     t_end: f64,
     out: &mut Outputs<'_>,
+    settings: &Settings,
 ) -> Result<Stats, Failure>
 where
     S: OdeSystem + ?Sized + 's,
@@ -364,7 +379,7 @@ where
                 } else {
                     failure_kind(&e)
                 };
-                return Err(fail(&solver, kind));
+                return Err(with_detail(fail(&solver, kind), &e));
             }
         };
         // At the stop time the state is at t_end; use t_end itself so the last output is
@@ -406,6 +421,25 @@ where
         }
         if matches!(reason, OdeSolverStopReason::TstopReached) || out.all_delivered() {
             return Ok(stats_of(&solver));
+        }
+        // The next step diffsol plans, against the minimum relative to t (diffsol's own
+        // minimum is absolute, and far from t = 0 a step below the float spacing of t would
+        // leave t unchanged).
+        let (t_now, h_next) = (solver.state().t, solver.state().h.abs());
+        let h_min = driver::min_step_at(settings, t_now);
+        if h_next < h_min {
+            let stats = stats_of(&solver);
+            let st = solver.state();
+            let why = "diffsol's next step";
+            return Err(driver::collapse(
+                st.t,
+                as_slice(st.y),
+                stats,
+                why,
+                h_next,
+                h_min,
+                None,
+            ));
         }
     }
 }

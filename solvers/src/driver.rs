@@ -249,7 +249,51 @@ pub(crate) fn failure(
         stats,
         nonfinite_components,
         nonfinite_t,
+        detail: None,
+        worst_component: None,
     }
+}
+
+/// The smallest step at time `t`, the same for every method: [`Settings::min_step`] times
+/// `max(1, |t|)`, and at least 4 ulp of that scale so that `t + h != t`.
+pub(crate) fn min_step_at(settings: &Settings, t: f64) -> f64 {
+    let scale = t.abs().max(1.0);
+    (settings.min_step * scale).max(4.0 * f64::EPSILON * scale)
+}
+
+/// A step-size collapse at the last accepted state: the step `h` that was needed is below
+/// `h_min`; `worst` is the state with the largest weighted error of the last rejected attempt.
+pub(crate) fn collapse(
+    t: f64,
+    y: &[f64],
+    stats: Stats,
+    why: &str,
+    h: f64,
+    h_min: f64,
+    worst: Option<usize>,
+) -> Failure {
+    let mut f = failure(t, y, FailureKind::StepSizeCollapse, stats, None);
+    f.detail = Some(format!(
+        "{why}: step {h:.3e} s below the minimum {h_min:.3e} s"
+    ));
+    f.worst_component = worst;
+    f
+}
+
+/// The index of the largest weighted component `|e_i| / (atol + rtol max(|a_i|, |b_i|))`, if
+/// the errors are finite.
+pub(crate) fn worst_component(
+    e: &[f64],
+    a: &[f64],
+    b: &[f64],
+    rtol: f64,
+    atol: f64,
+) -> Option<usize> {
+    let w = |i: usize| e[i].abs() / (atol + rtol * a[i].abs().max(b[i].abs()));
+    if !(0..e.len()).all(|i| w(i).is_finite()) {
+        return None;
+    }
+    (0..e.len()).max_by(|&i, &j| w(i).total_cmp(&w(j)))
 }
 
 /// A right-hand side `f(t, y, out)` that returns false when `out` is not finite.

@@ -155,6 +155,8 @@ pub(crate) fn dopri5<S: OdeSystem + ?Sized>(
         ));
     }
     let max_step = settings.max_step.unwrap_or(f64::INFINITY);
+    // The state with the largest weighted error in the last rejected attempt.
+    let mut worst = None;
     let mut h = if let Some(h0) = settings.initial_step {
         h0
     } else {
@@ -297,26 +299,26 @@ pub(crate) fn dopri5<S: OdeSystem + ?Sized>(
         } else {
             rejected += 1;
             last_rejected = true;
+            worst = if err.is_finite() {
+                driver::worst_component(&err_vec, &y, &y_new, settings.rtol, settings.atol)
+            } else {
+                None
+            };
             h *= if err.is_finite() {
                 (0.9 * err.powf(-alpha)).max(0.2)
             } else {
                 0.25
             };
         }
-        if h < settings.min_step || t + h == t {
+        let h_min = driver::min_step_at(settings, t);
+        if h < h_min || t + h == t {
             let seen = f.nonfinite.seen.take();
-            let kind = if seen.is_some() {
-                FailureKind::NonFinite
+            let stats = stats_of(steps, rejected, f.evals);
+            return Err(if seen.is_some() {
+                driver::failure(t, &y, FailureKind::NonFinite, stats, seen)
             } else {
-                FailureKind::StepSizeCollapse
-            };
-            return Err(driver::failure(
-                t,
-                &y,
-                kind,
-                stats_of(steps, rejected, f.evals),
-                seen,
-            ));
+                driver::collapse(t, &y, stats, "error test failed", h, h_min, worst)
+            });
         }
     }
 }

@@ -46,15 +46,24 @@
 //!
 //! # Step size
 //! With [`Settings::fixed_step`] the step is fixed (last step shortened to land on the end
-//! time). Otherwise a local error estimate controls it (accept when the weighted RMS norm is
-//! ≤ 1, new step `h·clamp(0.9·err^(−1/3), 0.2, 2)`, kept when the factor is in [1, 1.2]):
-//! - q: `h² (β − 1/6) (q̈_{n+1} − q̈_n)`, Zienkiewicz & Xie (1991), Earthquake Eng. Struct.
-//!   Dyn. 20, 871–887;
-//! - v and w: the truncation error of their trapezoid-like updates,
-//!   `h (γ − ½ + α_m − α_f) Δẏ + (h/12) (Δẏ_{n+1} − (h/h_{n−1}) Δẏ_n)` with `Δẏ` the change
-//!   of the rate (acceleration or ẇ) over a step; the first term vanishes under Chung &
-//!   Hulbert's second-order condition (it is non-zero only for Newmark with γ ≠ ½), the second
-//!   needs a previous step.
+//! time). Otherwise an estimate of the local truncation error controls it (accept when the
+//! weighted RMS norm is ≤ 1, new step `h·clamp(0.9·err^(−1/3), 0.2, 2)`, the exponent
+//! −1/(p+1) of a local error O(h³); kept when the factor is in [1, 1.2]). The estimate is the
+//! leading term of the local error of this scheme (derived here, see [`ErrorCoefficients`]):
+//! with `δ = α_m − α_f` the averaged variable behaves as `a_n = q̈_n + δh q⃛_n + κh² q⁗_n +
+//! O(h³)` (the O(h) part is Arnold & Brüls 2007's `a_n = q̈(t_n + Δ_α h) + O(h²)`), and one
+//! step from exact values commits
+//! - q: `C_q h³ q⃛`, `C_q = β − 1/6 + δ/2`, estimated as `C_q h² (q̈_{n+1} − q̈_n)`; for
+//!   Newmark (δ = 0) this is Zienkiewicz & Xie (1991), Earthquake Eng. Struct. Dyn. 20,
+//!   871–887, `h² (β − 1/6) Δq̈`, which overestimates the generalized-α error (by 1.64× at
+//!   ρ∞ = 0.8, where `C_q = 0.0864` against `β − 1/6 = 0.142`);
+//! - v: `v2 h² q⃛ + C_v h³ q⁗`, `v2 = γ + δ − ½` (zero under Chung & Hulbert's second-order
+//!   condition, non-zero only for Newmark with γ ≠ ½), `C_v = κ + γ(δ + ½) − 1/6`
+//!   (1/12 for the trapezoidal rule), estimated with `h Δq̈` and with
+//!   `h² q⁗ ≈ 2h/(h + h_{n−1}) (Δq̈_{n+1} − (h/h_{n−1}) Δq̈_n)` (needs a previous step);
+//! - w: the same as v with the first-order parameters (α_m₁, α_f₁, γ₁) and ẇ for q̈.
+//!
+//! The module tests check these coefficients against the measured error of one step.
 //!
 //! Outputs inside a step use cubic Hermite interpolation of each block with its rate at both
 //! ends.
@@ -286,6 +295,47 @@ impl Scheme {
     }
 }
 
+/// Leading coefficients of the local truncation error of one step, per block (see the module
+/// documentation, "Step size"): q error `C_q h³ q⃛`, v error `v2 h² q⃛ + C_v h³ q⁗`, w error
+/// `w2 h² ẅ + C_w h³ w⃛`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ErrorCoefficients {
+    pub(crate) q3: f64,
+    pub(crate) v2: f64,
+    pub(crate) v3: f64,
+    pub(crate) w2: f64,
+    pub(crate) w3: f64,
+}
+
+impl ErrorCoefficients {
+    /// From the parameters: with δ = α_m − α_f the averaged variable is
+    /// `a_n = q̈_n + δh q⃛_n + κh² q⁗_n + O(h³)`, `κ = (1 − α_f)/2 − (1 − α_m)(δ + ½)` (from
+    /// its defining relation, expanded to O(h²)), and
+    /// inserting that into the q and v updates and expanding the exact solution gives
+    /// `C_q = β − 1/6 + δ/2`, `v2 = γ + δ − ½`, `C_v = κ + γ (δ + ½) − 1/6`; the w block the
+    /// same with (α_m₁, α_f₁, γ₁). For Newmark (δ = κ = 0) these are Zienkiewicz & Xie's
+    /// `β − 1/6` and the trapezoidal rule's `1/12` (γ = ½).
+    pub(crate) fn of(p: &GenAlphaParams) -> Self {
+        let rate = |alpha_m: f64, alpha_f: f64, gamma: f64| {
+            let delta = alpha_m - alpha_f;
+            let kappa = 0.5 * (1.0 - alpha_f) - (1.0 - alpha_m) * (delta + 0.5);
+            (
+                gamma + delta - 0.5,
+                kappa + gamma * (delta + 0.5) - 1.0 / 6.0,
+            )
+        };
+        let (v2, v3) = rate(p.alpha_m, p.alpha_f, p.gamma);
+        let (w2, w3) = rate(p.alpha_m1, p.alpha_f1, p.gamma1);
+        Self {
+            q3: p.beta - 1.0 / 6.0 + 0.5 * (p.alpha_m - p.alpha_f),
+            v2,
+            v3,
+            w2,
+            w3,
+        }
+    }
+}
+
 struct Work<'s, S: ?Sized> {
     sys: &'s mut S,
     stats: Stats,
@@ -326,6 +376,7 @@ pub(crate) fn integrate<S: OdeSystem + ?Sized>(
     let t_end = out.t_end();
     let jp = sys.jacobian_pattern().clone();
     let scheme = Scheme { p: params, n2 };
+    let ec = ErrorCoefficients::of(&params);
     let mut w = Work {
         sys,
         stats: Stats::default(),
@@ -505,13 +556,14 @@ pub(crate) fn integrate<S: OdeSystem + ?Sized>(
                         return Err(fail(&mut w, &pt, kind));
                     }
                     h = h_step * 0.25;
-                    if h < settings.min_step || pt.t + h == pt.t {
-                        let kind = if w.nonfinite.seen.is_some() {
-                            FailureKind::NonFinite
-                        } else {
-                            FailureKind::StepSizeCollapse
-                        };
-                        return Err(fail(&mut w, &pt, kind));
+                    if h < driver::min_step_at(settings, pt.t) || pt.t + h == pt.t {
+                        let h_min = driver::min_step_at(settings, pt.t);
+                        if w.nonfinite.seen.is_some() {
+                            return Err(fail(&mut w, &pt, FailureKind::NonFinite));
+                        }
+                        let why = "Newton iteration did not converge";
+                        let stats = w.stats.clone();
+                        return Err(driver::collapse(pt.t, &pt.y, stats, why, h, h_min, None));
                     }
                 } else {
                     // Fresh Jacobian at t_n, refactorise, retry the same step.
@@ -532,26 +584,28 @@ pub(crate) fn integrate<S: OdeSystem + ?Sized>(
         let mut accept = true;
         let mut factor = 1.0;
         if fixed.is_none() {
-            let p = &params;
-            // First-order error coefficients: zero when Chung & Hulbert's second-order
-            // condition γ = ½ − α_m + α_f holds (CH, HHT, JWH); γ − ½ for Newmark.
-            let first_v = p.gamma - 0.5 + p.alpha_m - p.alpha_f;
-            let first_w = p.gamma1 - 0.5 + p.alpha_m1 - p.alpha_f1;
             for r in 0..m {
                 let delta = xz[r] - pt.rate[r];
+                // h² times the second derivative of the rate, from two successive changes
+                // over steps h_prev and h (Taylor expansion about t_n; exact for equal steps
+                // up to O(h³)).
                 let second = match &prev_delta {
-                    Some((h_prev, d_prev)) => delta - h_step / h_prev * d_prev[r],
+                    Some((h_prev, d_prev)) => {
+                        2.0 * h_step / (h_step + h_prev) * (delta - h_step / h_prev * d_prev[r])
+                    }
                     None => 0.0,
                 };
                 if r < n2 {
-                    err_vec[r] = h_step * h_step * (p.beta - 1.0 / 6.0) * delta;
-                    err_vec[n2 + r] = h_step * first_v * delta + h_step / 12.0 * second;
+                    err_vec[r] = h_step * h_step * ec.q3 * delta;
+                    err_vec[n2 + r] = h_step * (ec.v2 * delta + ec.v3 * second);
                 } else {
-                    err_vec[n2 + r] = h_step * first_w * delta + h_step / 12.0 * second;
+                    err_vec[n2 + r] = h_step * (ec.w2 * delta + ec.w3 * second);
                 }
             }
             let err = driver::error_norm(&err_vec, &pt.y, &y1, settings.rtol, settings.atol);
-            factor = if err > 0.0 {
+            factor = if err.is_nan() {
+                0.2
+            } else if err > 0.0 {
                 (0.9 * err.powf(-1.0 / 3.0)).clamp(0.2, 2.0)
             } else {
                 2.0
@@ -561,8 +615,13 @@ pub(crate) fn integrate<S: OdeSystem + ?Sized>(
         if !accept {
             w.stats.rejected_steps += 1;
             h = h_step * factor;
-            if h < settings.min_step || pt.t + h == pt.t {
-                return Err(fail(&mut w, &pt, FailureKind::StepSizeCollapse));
+            if h < driver::min_step_at(settings, pt.t) || pt.t + h == pt.t {
+                let h_min = driver::min_step_at(settings, pt.t);
+                let worst =
+                    driver::worst_component(&err_vec, &pt.y, &y1, settings.rtol, settings.atol);
+                let why = "error test failed";
+                let stats = w.stats.clone();
+                return Err(driver::collapse(pt.t, &pt.y, stats, why, h, h_min, worst));
             }
             continue;
         }
@@ -648,6 +707,91 @@ mod tests {
         let p = GenAlphaParams::chung_hulbert(0.0);
         assert!((p.alpha_m + 1.0).abs() < 1e-15 && p.alpha_f.abs() < 1e-15);
         assert!((p.gamma - 1.5).abs() < 1e-15 && (p.beta - 1.0).abs() < 1e-15);
+    }
+
+    /// The error coefficients are the leading local error of one step: start from the exact
+    /// solution of q̈ = −q (and ẇ = −w for the first-order block) with the averaged variable on
+    /// its smooth expansion, take one step of h = 1e-3 and compare with the exact values.
+    #[test]
+    fn error_coefficients_are_the_local_error_of_one_step() {
+        let cases = [
+            GenAlphaParams::chung_hulbert(0.0),
+            GenAlphaParams::chung_hulbert(0.5),
+            GenAlphaParams::chung_hulbert(0.8),
+            GenAlphaParams::chung_hulbert(1.0),
+            GenAlphaParams::hht(0.7),
+            GenAlphaParams::newmark(0.25, 0.5),
+            GenAlphaParams::newmark(0.3025, 0.6),
+        ];
+        let (t0, h) = (0.3_f64, 1e-3_f64);
+        for p in cases {
+            let ec = ErrorCoefficients::of(&p);
+            let kappa = |am: f64, af: f64| 0.5 * (1.0 - af) - (1.0 - am) * (am - af + 0.5);
+            // second-order block: q = cos t, with one scalar q and no w
+            let scheme = Scheme { p, n2: 1 };
+            let (q, v, qdd, q3, q4) = (t0.cos(), -t0.sin(), -t0.cos(), t0.sin(), t0.cos());
+            let d = p.alpha_m - p.alpha_f;
+            let a0 = qdd + d * h * q3 + kappa(p.alpha_m, p.alpha_f) * h * h * q4;
+            let pt = Point {
+                t: t0,
+                y: vec![q, v],
+                rate: vec![qdd],
+                avg: vec![a0],
+            };
+            let (mut y1, mut avg1) = (vec![0.0; 2], vec![0.0; 1]);
+            // q_{n+1} is affine in x = q̈_{n+1}; solve x = −q_{n+1}(x)
+            scheme.update(&pt, h, &[0.0], &mut y1, &mut avg1);
+            let q_at0 = y1[0];
+            scheme.update(&pt, h, &[1.0], &mut y1, &mut avg1);
+            let x = -q_at0 / (1.0 + (y1[0] - q_at0));
+            scheme.update(&pt, h, &[x], &mut y1, &mut avg1);
+            let t1 = t0 + h;
+            let (eq, ev) = (y1[0] - t1.cos(), y1[1] + t1.sin());
+            let (pq, pv) = (
+                ec.q3 * h.powi(3) * q3,
+                ec.v2 * h * h * q3 + ec.v3 * h.powi(3) * q4,
+            );
+            // the next terms are O(h) smaller
+            assert!(
+                (eq - pq).abs() <= 2e-2 * pq.abs() + 1e-2 * h.powi(3),
+                "{p:?}: q error {eq:e}, predicted {pq:e}"
+            );
+            assert!(
+                (ev - pv).abs() <= 2e-2 * pv.abs() + 1e-2 * h.powi(3),
+                "{p:?}: v error {ev:e}, predicted {pv:e}"
+            );
+
+            // first-order block: w = e^(−t), ẇ = −w, with n2 = 0
+            let scheme = Scheme { p, n2: 0 };
+            let w0 = (-t0).exp();
+            let (wd, w2d, w3d) = (-w0, w0, -w0);
+            let d1 = p.alpha_m1 - p.alpha_f1;
+            let b0 = wd + d1 * h * w2d + kappa(p.alpha_m1, p.alpha_f1) * h * h * w3d;
+            let pt = Point {
+                t: t0,
+                y: vec![w0],
+                rate: vec![wd],
+                avg: vec![b0],
+            };
+            let (mut y1, mut avg1) = (vec![0.0; 1], vec![0.0; 1]);
+            scheme.update(&pt, h, &[0.0], &mut y1, &mut avg1);
+            let w_at0 = y1[0];
+            scheme.update(&pt, h, &[1.0], &mut y1, &mut avg1);
+            let z = -w_at0 / (1.0 + (y1[0] - w_at0));
+            scheme.update(&pt, h, &[z], &mut y1, &mut avg1);
+            let ew = y1[0] - (-(t0 + h)).exp();
+            let pw = ec.w2 * h * h * w2d + ec.w3 * h.powi(3) * w3d;
+            assert!(
+                (ew - pw).abs() <= 2e-2 * pw.abs() + 1e-2 * h.powi(3),
+                "{p:?}: w error {ew:e}, predicted {pw:e}"
+            );
+        }
+        // ρ∞ = 0.8: the generalized-α q coefficient is 1/12 + δ²/4, not Zienkiewicz–Xie's β − 1/6
+        let p = GenAlphaParams::chung_hulbert(0.8);
+        let ec = ErrorCoefficients::of(&p);
+        let d = p.alpha_m - p.alpha_f;
+        assert!((ec.q3 - (1.0 / 12.0 + d * d / 4.0)).abs() < 1e-15);
+        assert!((p.beta - 1.0 / 6.0 - ec.q3) > 0.05);
     }
 
     /// The amplification matrix of one step on q̈ = −ω² q has spectral radius ρ∞ as ωh → ∞

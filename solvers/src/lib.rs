@@ -202,7 +202,13 @@ impl fmt::Display for Method {
 /// Which method honours what:
 /// - `rtol`, `atol`: every adaptive method (BDF, ESDIRK34, TR-BDF2, DOPRI5, generalized-α
 ///   without a fixed step); they also set the Newton convergence test of generalized-α.
-/// - `max_steps`, `min_step`: every method (diffsol's minimum step is at least `f64::EPSILON`).
+/// - `max_steps`, `min_step`: every method, the same way: a run stops with
+///   [`FailureKind::TooManySteps`] after `max_steps` accepted steps, and with
+///   [`FailureKind::StepSizeCollapse`] when an adaptive method needs a step at time t below
+///   `min_step · max(1, |t|)` (at least 4 ulp of that scale, so that `t + h` always differs
+///   from `t`); diffsol's methods check it on the step diffsol plans next (diffsol's own
+///   minimum, `min_step` absolute, also applies), and give up after 40 successive error-test
+///   failures or 10 Newton failures within one step, reported as a collapse too.
 /// - `initial_step`: DOPRI5 and adaptive generalized-α start with it; diffsol's methods use it
 ///   as the starting guess of their own initial-step estimate.
 /// - `max_step`: DOPRI5 and adaptive generalized-α. diffsol 0.19 has no maximum step, so BDF,
@@ -221,7 +227,8 @@ pub struct Settings {
     pub max_step: Option<f64>,
     /// Step of fixed-step methods (RK4, generalized-α without control).
     pub fixed_step: Option<f64>,
-    /// Smallest step before the run is declared a step-size collapse.
+    /// Smallest step, relative to `max(1, |t|)` at the time t of the step, before the run is
+    /// declared a step-size collapse (see the struct documentation).
     pub min_step: f64,
 }
 
@@ -288,6 +295,13 @@ pub struct Failure {
     pub nonfinite_components: Vec<usize>,
     /// For [`FailureKind::NonFinite`]: the time of that first non-finite evaluation.
     pub nonfinite_t: Option<f64>,
+    /// Why the step size collapsed or the solver gave up, in words (the step tried and the
+    /// minimum, or diffsol's own message); `None` for other kinds.
+    pub detail: Option<String>,
+    /// For [`FailureKind::StepSizeCollapse`] after failed error tests (DOPRI5 and
+    /// generalized-α): the state with the largest weighted error estimate in the last rejected
+    /// attempt, so the caller can name it. diffsol does not expose its error vector: `None`.
+    pub worst_component: Option<usize>,
 }
 
 impl fmt::Display for Failure {
@@ -301,11 +315,18 @@ impl fmt::Display for Failure {
                 Ok(())
             }
             FailureKind::StepSizeCollapse => {
-                write!(f, "step size collapsed at t = {:.6} s", self.t)
+                write!(f, "step size collapsed at t = {:.6} s", self.t)?;
+                if let Some(d) = &self.detail {
+                    write!(f, " ({d})")?;
+                }
+                if let Some(i) = self.worst_component {
+                    write!(f, ", largest error estimate in state {i}")?;
+                }
+                Ok(())
             }
             FailureKind::TooManySteps => write!(
                 f,
-                "step limit reached at t = {:.6} s after {} steps",
+                "step limit reached at t = {:.6} s after {} steps (Settings::max_steps)",
                 self.t, self.stats.steps
             ),
             FailureKind::Stopped(r) => write!(f, "stopped at t = {:.6} s: {r}", self.t),
@@ -366,6 +387,8 @@ pub fn integrate<S: OdeSystem + ?Sized>(
             stats: Stats::default(),
             nonfinite_components: Vec::new(),
             nonfinite_t: None,
+            detail: None,
+            worst_component: None,
         })
     } else {
         {
