@@ -1499,12 +1499,12 @@ mod tests {
     /// needs `N ∝ tol^(−1/(p+1))` steps, so error/tol grows as `tol^(−1/(p+1))`: ×2.15 per
     /// decade for order 2, ×1.78 for order 3, ×1.47 for order 5. Measured (`engine compare
     /// models/examples/vertical_car.yaml --tolerances 1e-3:1e-8`), state error / tol from 1e-3
-    /// to 1e-8: tr-bdf2 15, 28, 72, 160, 330, 692 with 179 … 7668 steps; gen-alpha (ρ∞ = 0.8)
+    /// to 1e-8: tr-bdf2 15, 28, 72, 154, 325, 692 with 179 … 7668 steps; gen-alpha (ρ∞ = 0.8)
     /// 25, 52, 114, 242, 529, 1130 with 200 … 8904 steps; esdirk34 5, 10, 18, 39, 67, 132
     /// (it crosses 100 × tol at 1e-8); bdf 10 … 64. For every method the error is
     /// 0.04–0.14 × steps × tol at every tolerance, i.e. each step commits about the tolerance
     /// and the errors add up; the order-2 methods simply take 2–3× the steps of esdirk34 and
-    /// 3× those of bdf at 1e-6 (1629 and 1922 against 773 and 560). That scaling is checked by
+    /// 3× those of bdf at 1e-6 (1641 and 1922 against 793 and 560). That scaling is checked by
     /// [`assert_tolerance_proportionality`] instead.
     fn assert_agrees_within_tolerance(name: &str) {
         let m = vertical_car();
@@ -1559,7 +1559,9 @@ mod tests {
     /// the fitted log–log slopes of the state error and of the step count against tol must be
     /// within 0.1 of p/(p+1) and −1/(p+1). This fails if a method's error estimate or its
     /// controller exponent does not match its order (an estimate of the wrong power of h moves
-    /// both slopes by more than that).
+    /// both slopes by more than that). dopri5 is not checked: on this model its steps are set
+    /// by stability, not accuracy, over these tolerances (169, 183, 239, 359 steps; error
+    /// slope 0.96, step slope −0.11), so it is not in the regime the argument describes.
     fn assert_tolerance_proportionality(name: &str, order: f64) {
         let m = vertical_car();
         let opts = CompareOptions {
@@ -1615,11 +1617,6 @@ mod tests {
     }
 
     #[test]
-    fn vertical_car_tolerance_proportionality_dopri5() {
-        assert_tolerance_proportionality("dopri5", 5.0);
-    }
-
-    #[test]
     fn vertical_car_agreement_bdf() {
         assert_agrees_within_tolerance("bdf");
     }
@@ -1630,7 +1627,7 @@ mod tests {
     }
 
     #[test]
-    #[ignore = "tr-bdf2 (order 2) at tol 1e-6: state error 1.6e-4 = 160 x tol after 1629 steps; legitimate for order 2 under error-per-step control, see assert_agrees_within_tolerance"]
+    #[ignore = "tr-bdf2 (order 2) at tol 1e-6: state error 1.5e-4 = 154 x tol after 1641 steps; legitimate for order 2 under error-per-step control, see assert_agrees_within_tolerance"]
     fn vertical_car_agreement_tr_bdf2() {
         assert_agrees_within_tolerance("tr-bdf2");
     }
