@@ -32,7 +32,7 @@ use num_dual::{Derivative, DualNum, DualSVec64};
 
 use super::fastsim::{FastsimGrid, Flexibilities, fastsim};
 use super::hertz::{HertzContact, HertzError, HertzTable, Material};
-use super::kalker::{CreepCoefficients, KalkerCoefficients, KalkerTable};
+use super::kalker::{KalkerCoefficients, KalkerTable};
 
 /// Tangential forces Fx, Fy [N] and spin moment Mz [N·m] on the wheel, in the contact frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -253,18 +253,7 @@ impl ContactMechanics {
         }
         let g = self.material.shear;
         let limit = inp.mu * inp.normal_force;
-        // f11 = G a b C11, f22 = G a b C22, f23 = G (ab)^{3/2} C23, f33 = G (ab)² C33
-        // (Kalker 1967; contact-mechanics.md §4)
-        let dimensional = || {
-            let ab = a * b;
-            let sab = ab.sqrt();
-            CreepCoefficients {
-                f11: ab * c.c11 * g,
-                f22: ab * c.c22 * g,
-                f23: ab * sab * c.c23 * g,
-                f33: ab * ab * c.c33 * g,
-            }
-        };
+        let dimensional = || c.dimensional(a, b, g);
         match &self.law {
             CreepLaw::KalkerLinear => {
                 let f = dimensional();

@@ -255,14 +255,22 @@ impl KalkerTable {
         b: D,
         shear: f64,
     ) -> CreepCoefficients<D> {
-        let c = self.coefficients(a, b);
+        self.coefficients(a, b).dimensional(a, b, shear)
+    }
+}
+
+impl<D: DualNum<Primitive = f64> + Copy> KalkerCoefficients<D> {
+    /// f11 = G c² C11, f22 = G c² C22, f23 = G c³ C23, f33 = G c⁴ C33 with c = √(ab), for
+    /// semi-axes a, b [m] and shear modulus G [Pa] (Kalker 1967; contact-mechanics.md §4).
+    #[inline]
+    pub fn dimensional(&self, a: D, b: D, shear: f64) -> CreepCoefficients<D> {
         let c2 = a * b;
         let c1 = c2.sqrt();
         CreepCoefficients {
-            f11: c2 * c.c11 * shear,
-            f22: c2 * c.c22 * shear,
-            f23: c2 * c1 * c.c23 * shear,
-            f33: c2 * c2 * c.c33 * shear,
+            f11: c2 * self.c11 * shear,
+            f22: c2 * self.c22 * shear,
+            f23: c2 * c1 * self.c23 * shear,
+            f33: c2 * c2 * self.c33 * shear,
         }
     }
 }
