@@ -17,7 +17,7 @@ description: >
   multiplied by 1000, no suspension; released from a 2 mm lateral displacement.
 
 parameters:
-  V: 20             # m/s (72 km/h): any speed, the kinematic wavelength does not depend on it
+  V: 20             # m/s (72 km/h): Klingel's wavelength does not depend on the speed (see below)
   r0: 0.445         # m, nominal rolling radius, seed Table 1 (Touati et al. 2018)
   m_w: 2000         # kg, wheelset mass, seed Table 1
   Iwx: 980          # kg m^2, roll inertia, seed Table 1
@@ -27,9 +27,10 @@ parameters:
   gauge: 1.435        # m, nominal gauge (EN 13848-1)
   # Factor on Kalker's creep coefficients: Klingel's motion is the limit of infinite creep
   # coefficients; with ×1000 (f ≈ 1e10 N) the inertia terms, relative m V ω / f ≈ 1e-5, are
-  # negligible. Measured, though: the limit is approached slowly at higher speed (λ = 0.05,
-  # 40 m/s: V/f = 16.252 m at ×100, 16.250 m at ×1000, 16.175 m at ×1e5, against 16.10 m of
-  # the kinematics; at ×1e4 the static equilibrium does not converge) — see stability.klingel.
+  # negligible. Measured, though: at higher speed the wavelength grows (λ = 0.05: V/f =
+  # 16.12 m at 10 m/s, 16.25 m at 40 m/s, against 16.10 m of the kinematics), whatever the
+  # factor (×10 … ×1000): the wheelset's lateral inertia and gyroscopic moment transfer load
+  # between the wheels, which Klingel's kinematics do not have — see stability.klingel.
   creep_scale: 1000
 
 speed: V

@@ -6,9 +6,13 @@
 //!   V/f of its kinematic mode against Klingel's L = 2π√(r0·b/λe) (Klingel 1883; Wickens 2003
 //!   §2; `shared/reference/conicity.md` §1), within 1 %, where that formula is a 1 %
 //!   reference (its neglected roll-rate term √κ − 1 ≤ 0.5 %, i.e. the two low conicities);
-//!   at every conicity against the same kinematics with the roll rate kept, 2π√(κ r0 b/λe). b (half the contact-point distance), r0 and the effective conicity
-//!   λe = ½ dΔr/dy at y = 0 are read from the contact table of the same profiles (geometry
-//!   validated by `conicity.*`); the note gives λe beside the nominal λ.
+//!   at every conicity against the same kinematics with the roll rate kept, 2π√(κ r0 b/λe);
+//!   at 40 m/s on the same wheelset without the inertial load transfer Klingel's kinematics
+//!   leave out (mass ÷10 with gravity ×10, spin inertia ÷10⁵; the full wheelset's growth of
+//!   the wavelength with V² is reported beside it). b (half the contact-point distance), r0
+//!   and the effective conicity λe = ½ dΔr/dy at y = 0 are read from the contact table of the
+//!   same profiles (geometry validated by `conicity.*`); the note gives λe beside the
+//!   nominal λ.
 //! - `stability.klingel.run` (slow): the same wheelset released from 2 mm and integrated; the
 //!   wavelength from the zero crossings of its lateral displacement.
 //! - `stability.critical_speed.suspended_wheelset`: `models/examples/
@@ -146,6 +150,20 @@ fn klingel_spec(lambda: f64) -> Result<Spec, Error> {
     Ok(spec)
 }
 
+/// The same wheelset without the inertial load transfer Klingel's kinematics leave out: mass
+/// ÷10 with gravity ×10 (the wheel loads, and with them the creep coefficients, unchanged) and
+/// spin inertia ÷10⁵ (no gyroscopic roll moment).
+fn inertia_free(spec: &Spec) -> Result<Spec, Error> {
+    let mut s = spec.clone();
+    s.set_parameter("m_w", &format!("{}", M_W / 10.0))?;
+    s.set_parameter("Iwy", &format!("{}", I_WY * 1e-5))?;
+    s.gravity = Some(engine::spec::ExprSrc {
+        text: format!("{}", G * 10.0),
+        loc: engine::diag::Location::None,
+    });
+    Ok(s)
+}
+
 /// The least-damped oscillatory mode's wavelength V/f [m] and damping ratio at `v`.
 fn kinematic_wavelength(spec: &Spec, v: f64) -> Result<(f64, f64), Error> {
     let model = engine::compile::compile(&spec_at_speed(spec, v))?;
@@ -187,43 +205,62 @@ fn klingel_modes() -> Result<Outcome, Error> {
                 100.0 * neglected
             ));
         }
-        for v in [10.0, 40.0] {
-            let (l, z) = if v == 10.0 {
-                (l10, z10)
-            } else {
-                kinematic_wavelength(&spec, v)?
-            };
-            let c = Check::new(
+        checks.push(
+            Check::new(
                 format!(
-                    "λ = {lambda}: V/f at {v} m/s vs Klingel with the roll rate, 2π√(κ r0 b/λe)"
+                    "λ = {lambda}: V/f at 10 m/s vs Klingel with the roll rate, 2π√(κ r0 b/λe)"
                 ),
-                l,
+                l10,
                 klingel * kappa.sqrt(),
                 Tolerance::Relative(KLINGEL_TOLERANCE),
                 "m",
-            );
-            let note = if c.pass {
-                format!("ζ = {z:.2e}")
-            } else {
+            )
+            .with_note(format!("ζ = {z10:.2e}")),
+        );
+        // At 40 m/s the full wheelset's wavelength is longer by an inertial effect Klingel's
+        // kinematics leave out; the check is on the same wheelset without it (see the notes).
+        let (l40, z40) = kinematic_wavelength(&spec, 40.0)?;
+        let (f10, _) = kinematic_wavelength(&inertia_free(&spec)?, 10.0)?;
+        let (f40, zf40) = kinematic_wavelength(&inertia_free(&spec)?, 40.0)?;
+        checks.push(
+            Check::new(
                 format!(
-                    "ζ = {z:.2e}; the wavelength grows with speed by a term the reference lacks \
-                     (see the case notes)"
-                )
-            };
-            checks.push(c.with_note(note));
-        }
+                    "λ = {lambda}: V/f at 40 m/s, mass ÷10 at the same loads and spin inertia \
+                     ÷10⁵, vs Klingel with the roll rate"
+                ),
+                f40,
+                klingel * kappa.sqrt(),
+                Tolerance::Relative(KLINGEL_TOLERANCE),
+                "m",
+            )
+            .with_note(format!("ζ = {zf40:.2e}")),
+        );
+        notes.push(format!(
+            "λ = {lambda}: the full wheelset's V/f grows from {l10:.3} m at 10 m/s to {l40:.3} m \
+             at 40 m/s ({:+.2} %, ζ = {z40:.2e}); with mass ÷10 at the same loads and spin \
+             inertia ÷10⁵ it stays at {f10:.3} m → {f40:.3} m ({:+.2} %)",
+            100.0 * (l40 / l10 - 1.0),
+            100.0 * (f40 / f10 - 1.0),
+        ));
         notes.push(geometry_note(&g, lambda, kappa));
     }
     let mut out = Outcome::from(checks);
     out.notes = notes;
     Ok(out.with_note(
-        "the wavelength grows with speed (+0.8 % at λ = 0.05 and +1.3 % at λ = 0.01 from 10 to \
-         40 m/s, about as V²), a term the kinematic reference lacks; not identified. Measured \
-         at λ = 0.05, 40 m/s (V/f against 16.10 m): 16.25 m with the creep scale ×100 and \
-         ×1000, 16.18 m at ×1e5 (at ×1e4 the static equilibrium does not converge); 16.23 m \
-         with the spin inertia Iyy = 1 kg m² (the gyroscopic share ≈ 20 %); 17.83 m with the \
-         mass 20 kg (lighter loads, smaller creep coefficients): the creep limit is not reached \
-         at ×1000 for this speed, so the 40 m/s checks are of the finite-creep wheelset",
+        "why the full wheelset's wavelength grows with speed (about as V²), measured: the growth \
+         is the same with the creep coefficients ×10, ×100 or ×1000 and with Young's modulus \
+         ÷100, it is absent with the roll held (and the table without roll), and it vanishes \
+         (below 0.1 %) with the wheelset mass ÷10 and gravity ×10 (the same wheel loads, hence \
+         the same creep coefficients) and the spin inertia ÷10⁵ (≈ 80 % of it goes with the \
+         mass, 20 % with the spin inertia). So it comes from the lateral inertia force m ÿ, \
+         carried by the creep forces at rail level r0 below the axle, and the gyroscopic \
+         moment Iyy Ω ψ̇, both ∝ ω² ∝ V², which roll the wheelset against its contacts and \
+         transfer load between the wheels. The route we infer (not separately measured): the \
+         creep coefficients follow the loads and multiply creepages that are not zero at rest \
+         (the spin of the coned treads, ±sin γ/r0), so the transfer changes creep forces in \
+         proportion to the coefficients themselves and does not vanish as they grow. \
+         Klingel's kinematics carry no loads; the 40 m/s checks are on the wheelset with the \
+         effect removed, as above",
     ))
 }
 
