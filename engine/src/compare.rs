@@ -1538,6 +1538,61 @@ mod tests {
         }
     }
 
+    /// Issue 6 point 5 with the bound the step-size controller itself promises: every method
+    /// agrees with the reference within the error budget its tolerance granted the run.
+    ///
+    /// An accepted step commits a local error of at most `rtol |y_i| + atol_i` per state,
+    /// i.e. at most `tol` in the measure of [`Errors::state_error`] (relative to the state's
+    /// peak, floored by atol/rtol); N accepted steps add at most N of them when the
+    /// propagation does not amplify them — the damped vertical car, whose modes all decay
+    /// (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.3, the global error as the sum of
+    /// propagated local errors). So the bound is `steps × tol`, the same for every method and
+    /// order and nothing fitted; it fails if a method's error estimate underrates its local
+    /// error, or if its steps amplify errors. rk4's "tolerance" is its step mapping (module
+    /// documentation) and its steps are counted the same way. Checked at tol = 1e-4 and 1e-6;
+    /// measured state error / (steps × tol) at 1e-4 and 1e-6: bdf 0.032, 0.046; esdirk34
+    /// 0.042, 0.049; tr-bdf2 0.074, 0.094; dopri5 0.012, 0.010; gen-alpha 0.125, 0.126; rk4
+    /// below 0.001 (see [`assert_agrees_within_tolerance`], whose fixed 100 × tol allowance
+    /// the order-2 methods exceed).
+    fn assert_agrees_within_step_budget(name: &str) {
+        let m = vertical_car();
+        let opts = CompareOptions {
+            methods: vec![Method::parse(name).unwrap()],
+            tolerances: vec![1e-4, 1e-6],
+            timing: untimed(),
+            ..CompareOptions::default()
+        };
+        let c = compare(&m, &opts).unwrap();
+        assert!(c.reference.check_errors.state_error < 1e-6);
+        for r in &c.runs {
+            let e = r
+                .errors
+                .as_ref()
+                .unwrap_or_else(|| panic!("{name} at {:e}: {}", r.tolerance, r.status.text()));
+            let budget = r.stats.steps as f64 * r.tolerance;
+            eprintln!(
+                "{name} tol {:e}: {} steps, state error {:.3e} = {:.3} x steps x tol",
+                r.tolerance,
+                r.stats.steps,
+                e.state_error,
+                e.state_error / budget
+            );
+            assert!(
+                e.state_error <= budget,
+                "{name} at tol {:e}: state error {:.3e} exceeds steps x tol = {budget:.2e}",
+                r.tolerance,
+                e.state_error
+            );
+        }
+    }
+
+    #[test]
+    fn vertical_car_agreement_within_step_budget_all_methods() {
+        for name in ["bdf", "esdirk34", "tr-bdf2", "dopri5", "rk4", "gen-alpha"] {
+            assert_agrees_within_step_budget(name);
+        }
+    }
+
     /// Least-squares slope of log10(y) against log10(x).
     fn log_slope(pts: &[(f64, f64)]) -> f64 {
         let n = pts.len() as f64;
