@@ -1,6 +1,7 @@
 //! Contact mechanics benchmarks: one Hertz + Kalker-linear-with-saturation evaluation with its
 //! Jacobian (target: part of a ≤ 200 ns wheel–rail contact evaluation), and one FASTSIM
-//! evaluation (target ≤ 10 µs at a typical discretisation), issue 4 point 10.
+//! evaluation (target ≤ 10 µs at a typical discretisation), issue 4 point 10; and the whole
+//! wheel–rail element of a wheelset model as the engine evaluates it.
 
 use std::hint::black_box;
 
@@ -70,5 +71,30 @@ fn bench(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench);
+/// The whole wheel–rail element as the engine evaluates it: the suspended S1002/54E1
+/// wheelset (one `wheel_rail` element = two contacts: table lookups, Hertz, quasi-static loads,
+/// Kalker with Shen–Hedrick–Elkins saturation, creepages, forces and their Jacobian, plus
+/// four axlebox springs and gravity), right-hand side and Jacobian values at a displaced state.
+fn bench_element(c: &mut Criterion) {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../models/examples/suspended_wheelset_s1002.yaml");
+    let spec = engine::load::load_model(&p).expect("model loads");
+    let m = engine::compile::compile(&spec).expect("model compiles");
+    let eq = engine::simulate::static_equilibrium(&m).expect("equilibrium");
+    let mut y = eq.state.clone();
+    y[0] += 0.002; // 2 mm lateral: off the centre, on the tread
+    let nd = m.ndof();
+    y[nd] = 0.01; // lateral velocity: non-zero creepages
+    let mut data = m.data();
+    let mut f = vec![0.0; m.nstates()];
+    let mut j = vec![0.0; m.jac_pattern.nnz()];
+    c.bench_function("wheelset_element rhs", |b| {
+        b.iter(|| m.eval_rhs(&mut data, black_box(0.1), black_box(&y), &mut f));
+    });
+    c.bench_function("wheelset_element jacobian", |b| {
+        b.iter(|| m.eval_jacobian(&mut data, black_box(0.1), black_box(&y), &mut j));
+    });
+}
+
+criterion_group!(benches, bench, bench_element);
 criterion_main!(benches);
