@@ -31,6 +31,7 @@ use faer::Mat;
 
 use crate::analysis::modes::{
     Mode, ScanOptions, ScanPoint, StabilityScan, compute_modes, critical_speed_scan, least_damped,
+    nearest_in_frequency,
 };
 use crate::diag::{Error, Location};
 use crate::model::Model;
@@ -234,9 +235,18 @@ pub fn speed_scan(spec: &Spec, speeds: &[f64], opts: &ScanOptions) -> Result<Spe
     let critical = scan
         .critical
         .map(|c| -> Result<SweepPoint, Error> {
-            let mut s = sweep_point(find(c.speed)?, opts)?;
-            s.point = c;
-            Ok(s)
+            // the mode the scan reports there (the one that goes unstable), not necessarily
+            // the least-damped one (see `critical_speed_scan`)
+            let lin = find(c.speed)?;
+            let modes = modes_of(lin)?;
+            let m = nearest_in_frequency(&modes, opts.min_frequency_hz, c.frequency_hz)
+                .ok_or_else(|| {
+                    Error::Numerical(format!("no oscillatory mode at {} m/s", c.speed))
+                })?;
+            Ok(SweepPoint {
+                point: c,
+                dominant: m.dominant(0.5).map(|p| p.name.clone()).collect(),
+            })
         })
         .transpose()?;
     Ok(SpeedSweep {

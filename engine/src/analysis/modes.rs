@@ -194,6 +194,23 @@ pub fn least_damped(modes: &[Mode], min_frequency_hz: f64) -> Option<&Mode> {
         .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
 }
 
+/// The oscillatory mode (damped frequency ≥ `min_frequency_hz`) nearest in damped frequency
+/// to `frequency_hz`.
+pub fn nearest_in_frequency(
+    modes: &[Mode],
+    min_frequency_hz: f64,
+    frequency_hz: f64,
+) -> Option<&Mode> {
+    modes
+        .iter()
+        .filter(|m| m.is_oscillatory() && m.damped_frequency_hz >= min_frequency_hz)
+        .min_by(|a, b| {
+            (a.damped_frequency_hz - frequency_hz)
+                .abs()
+                .total_cmp(&(b.damped_frequency_hz - frequency_hz).abs())
+        })
+}
+
 /// Settings of the critical-speed search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScanOptions {
@@ -292,14 +309,32 @@ where
                 hi = mid;
             }
         }
-        // linear interpolation of ζ inside the final bracket
-        let t = lo.damping_ratio / (lo.damping_ratio - hi.damping_ratio);
+        // The mode that goes unstable is the least-damped one at the bracket's upper end (its
+        // ζ ≤ 0). Below the crossing an undamped mode (ζ ≈ 0 at every speed, e.g. a structural
+        // mode without dampers) can be less damped than it, so the interpolation and the report
+        // follow the unstable mode, found by its frequency.
+        let mut unstable_mode = |v: f64| -> Result<Mode, Error> {
+            let a = state_matrix(v)?;
+            let names: Vec<String> = (0..a.nrows()).map(|i| format!("x{i}")).collect();
+            let modes = compute_modes(a.as_ref(), &names)?;
+            nearest_in_frequency(&modes, opts.min_frequency_hz, hi.frequency_hz)
+                .cloned()
+                .ok_or_else(|| {
+                    Error::Numerical(format!(
+                        "no oscillatory mode above {} Hz at {v} m/s",
+                        opts.min_frequency_hz
+                    ))
+                })
+        };
+        // linear interpolation of that mode's ζ inside the final bracket
+        let z_lo = unstable_mode(lo.speed)?.damping_ratio;
+        let t = z_lo / (z_lo - hi.damping_ratio);
         let speed = lo.speed + t * (hi.speed - lo.speed);
-        let at = eval(speed)?;
+        let m = unstable_mode(speed)?;
         critical = Some(ScanPoint {
             speed,
-            damping_ratio: at.damping_ratio,
-            frequency_hz: at.frequency_hz,
+            damping_ratio: m.damping_ratio,
+            frequency_hz: m.damped_frequency_hz,
         });
     }
     Ok(StabilityScan {
@@ -403,6 +438,44 @@ mod tests {
         let stable = critical_speed_scan(family, &speeds[..4], &ScanOptions::default()).unwrap();
         assert!(stable.critical.is_none());
         assert!(critical_speed_scan(family, &[2.0, 1.0], &ScanOptions::default()).is_err());
+    }
+
+    /// An undamped mode (ζ ≈ 0 at every speed, like a bogie frame's pitch without dampers)
+    /// beside the mode that goes unstable: the crossing is the latter's, and so is the
+    /// reported frequency (the least-damped mode at the crossing would be either).
+    #[test]
+    fn critical_speed_reports_the_mode_that_goes_unstable_beside_an_undamped_one() {
+        let family = |v: f64| -> Result<Mat<f64>, Error> {
+            let osc = |f: f64, z: f64| {
+                let w = 2.0 * PI * f;
+                [[0.0, 1.0], [-w * w, -2.0 * z * w]]
+            };
+            let mut d = Mat::<f64>::zeros(4, 4);
+            // ζ = 1e-9: the Cooperrider's frame pitch has 1.5e-9 (eigen-solver rounding); the
+            // unstable mode's ζ is concave in v, so at the interpolated crossing of a coarse
+            // final bracket it is still ≈ +1e-6, above the undamped one's
+            let zeta = 0.05 * (1.0 - (v / 97.3).powi(2));
+            let blocks = [osc(4.7, zeta), osc(7.9, 1e-9)];
+            for (b, blk) in blocks.iter().enumerate() {
+                for i in 0..2 {
+                    for j in 0..2 {
+                        d[(2 * b + i, 2 * b + j)] = blk[i][j];
+                    }
+                }
+            }
+            Ok(d)
+        };
+        let speeds: Vec<f64> = (0..=15).map(|i| 20.0 * f64::from(i)).collect();
+        let opts = ScanOptions {
+            speed_tolerance: 1.0,
+            ..ScanOptions::default()
+        };
+        let crit = critical_speed_scan(family, &speeds, &opts)
+            .unwrap()
+            .critical
+            .unwrap();
+        assert!((crit.speed - 97.3).abs() < 1e-2, "{crit:?}");
+        assert!((crit.frequency_hz - 4.7).abs() < 1e-6, "{crit:?}");
     }
 
     #[test]
