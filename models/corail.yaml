@@ -212,16 +212,12 @@ track:
 simulation:
   duration: 1750 / V       # s, the 1750 m section at 114 km/h (55.3 s)
   output_rate: 200
-  # Generalized-α (Chung & Hulbert 1993, ρ∞ = 0.8) at rtol 1e-3, atol 1e-4 (0.1 mm, 0.1 mrad):
-  # its numerical damping and the loose atol leave unresolved the 170 Hz wheelset-roll
-  # ringing of the track-following contact, which the analyses (PSDs below 10 Hz, comfort,
-  # 2 m means of Y/Q) do not use. Measured against BDF at rtol 1e-7 over the whole run
-  # (README, performance): PSD band power 0.5-10 Hz within 2.3 %, Wz within 0.1 %, N_MV
-  # within 0.6 %, (Y/Q)_2m within 0.0023; 8 389 steps, ~140x faster than real time. For a
-  # tight reference run: --integrator bdf --rtol 1e-7 --atol 1e-8.
-  integrator: gen-alpha
-  rtol: 1e-3
-  atol: 1e-4
+  # BDF at rtol 1e-5: the analyses within 1 % of a BDF 1e-7 reference, ~30x faster than real
+  # time. Faster, less accurate (README, performance): --integrator gen-alpha --rtol 1e-3
+  # --atol 1e-4, ~150x, PSD band power usually within 3 %, in about 1 run in 10 up to 11 %.
+  integrator: bdf
+  rtol: 1e-5
+  atol: 1e-6               # 1 µm, 1 µrad: below what the analyses resolve
 
 # Post-processing (engine::analysis; processing choices documented there and in report.md).
 analysis:

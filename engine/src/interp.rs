@@ -186,7 +186,8 @@ impl Interp1 {
     pub fn interval(&self, t: f64) -> usize {
         let last = self.x.len() - 2;
         if let Some((x0, inv_dx)) = self.uniform {
-            let guess = ((t - x0) * inv_dx).floor();
+            // truncated below (guess > 0): the floor without a libm call
+            let guess = (t - x0) * inv_dx;
             let mut i = if guess <= 0.0 {
                 0
             } else {

@@ -120,7 +120,9 @@ impl ColumnTable {
     fn segment(&self, y: f64) -> (usize, f64) {
         let n = self.values.len();
         let u = (y - self.y0) / self.dy;
-        let k = (u.floor().max(0.0) as usize).min(n - 2);
+        // `as usize` truncates, which is the floor here (u ≥ 0 after the max; NaN gives 0):
+        // `f64::floor` is a libm call on the baseline x86-64 target
+        let k = (u.max(0.0) as usize).min(n - 2);
         (k, u - k as f64)
     }
 }
@@ -234,6 +236,12 @@ impl ExternalFn for HertzConstantFn {
     }
 }
 
+/// u^{3/2} for u ≥ 0, as u √u: several times cheaper than `powf`, the same to an ulp.
+#[inline]
+fn pow15(u: f64) -> f64 {
+    u * u.sqrt()
+}
+
 /// Normal loads of a wheelset whose vertical is prescribed: inputs
 /// [Q, Δ_L, Δ_R, K_L, K_R, c_L, c_R], outputs [N_L, N_R], with N_i = K_i max(δ0 + Δ_i, 0)^{3/2}
 /// and the common approach δ0 solving Σ c_i N_i = Q (c_i = cos γ_i).
@@ -246,7 +254,7 @@ impl QuasiStaticNormalFn {
         let mut df = 0.0;
         for i in 0..2 {
             let u = (d0 + d[i]).max(0.0);
-            f += c[i] * k[i] * u.powf(1.5);
+            f += c[i] * k[i] * pow15(u);
             df += c[i] * k[i] * 1.5 * u.sqrt();
         }
         (f, df)
@@ -313,7 +321,7 @@ impl ExternalFn for QuasiStaticNormalFn {
         let d0 = Self::solve(q, d, k, c);
         let u = [(d0 + d[0]).max(0.0), (d0 + d[1]).max(0.0)];
         for i in 0..2 {
-            out[i] = k[i] * u[i].powf(1.5);
+            out[i] = k[i] * pow15(u[i]);
         }
         let Some(j) = jac else { return };
         // implicit function theorem on f(δ0, x) = Σ c_i K_i u_i^{3/2} − Q = 0
@@ -324,8 +332,8 @@ impl ExternalFn for QuasiStaticNormalFn {
             -1.0,
             c[0] * s[0],
             c[1] * s[1],
-            c[0] * u[0].powf(1.5),
-            c[1] * u[1].powf(1.5),
+            c[0] * pow15(u[0]),
+            c[1] * pow15(u[1]),
             out[0],
             out[1],
         ];
@@ -337,7 +345,7 @@ impl ExternalFn for QuasiStaticNormalFn {
                     v += s[i];
                 }
                 if m == 3 + i {
-                    v += u[i].powf(1.5);
+                    v += pow15(u[i]);
                 }
                 j[i * 7 + m] = v;
             }

@@ -394,12 +394,12 @@ impl HertzTable {
         let [k, m, n, r_delta] = if s.re() < TABLE_S_MAX {
             let (i, t) = if s.re() < TABLE_S_SPLIT {
                 let scale = TABLE_N_NEAR as f64 / TABLE_S_SPLIT;
-                let i = ((s.re() * scale).floor().max(0.0) as usize).min(TABLE_N_NEAR - 1);
+                let i = ((s.re() * scale).max(0.0) as usize).min(TABLE_N_NEAR - 1);
                 (i, s * scale - i as f64)
             } else {
                 let scale = TABLE_N_FAR as f64 / (TABLE_S_MAX - TABLE_S_SPLIT);
                 let x = (s.re() - TABLE_S_SPLIT) * scale;
-                let j = (x.floor().max(0.0) as usize).min(TABLE_N_FAR - 1);
+                let j = (x.max(0.0) as usize).min(TABLE_N_FAR - 1);
                 (TABLE_N_NEAR + j, (s - TABLE_S_SPLIT) * scale - j as f64)
             };
             // Cubic and its slope in f64 at the real part, then one first-order dual step:

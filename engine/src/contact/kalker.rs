@@ -200,7 +200,8 @@ impl KalkerTable {
         }
         let rows = if a_le_b { &self.ab } else { &self.ba };
         // Rows are at g = 0.1 (i+1); the last interval also takes g = 1.
-        let i = (((g.re() - 0.1) * 10.0).floor() as usize).min(NROW - 2);
+        // g ≥ 0.1 here: the truncating cast is the floor (and no libm call)
+        let i = (((g.re() - 0.1) * 10.0) as usize).min(NROW - 2);
         let t = (g - 0.1 * (i + 1) as f64) * 10.0;
         let lerp = |j: usize| t * (rows[i + 1][j] - rows[i][j]) + rows[i][j];
         KalkerCoefficients {

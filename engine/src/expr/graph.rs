@@ -658,6 +658,11 @@ pub(crate) fn eval_binary(op: BinOp, a: f64, b: f64) -> f64 {
             // integer powers are exact and defined for negative bases
             if b.fract() == 0.0 && b.abs() < 64.0 {
                 a.powi(b as i32)
+            } else if b == 0.5 {
+                a.sqrt()
+            } else if b == 1.5 {
+                // Hertz's N ∝ δ^{3/2}: a √a is several times cheaper than powf
+                a * a.sqrt()
             } else {
                 a.powf(b)
             }
