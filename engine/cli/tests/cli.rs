@@ -210,3 +210,31 @@ fn derailment_event_stops_a_wheelset_pushed_onto_its_flange() {
         last[col]
     );
 }
+
+#[test]
+fn normal_damping_with_track_following_contact_is_a_clear_error() {
+    // the seed wheelset (normal: track) with a damper on the approach: its loads come from the
+    // vertical equilibrium, which that damper would break (it unloaded wheels before)
+    let src = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../models/examples/wheelset.yaml"),
+    )
+    .unwrap();
+    let line = src
+        .lines()
+        .position(|l| l.trim_start().starts_with("normal: track"))
+        .expect("the seed wheelset has a track-following contact");
+    let mut lines: Vec<&str> = src.lines().collect();
+    lines.insert(line + 1, "    normal_damping: 3e4");
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("damped.yaml");
+    std::fs::write(&p, lines.join("\n")).unwrap();
+    let o = engine(&["check", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+    let err = text(&o.stderr);
+    let at = format!(
+        "damped.yaml:{}:21: normal_damping acts on the elastic normal contact",
+        line + 2
+    );
+    assert!(err.contains(&at), "{err}");
+}

@@ -610,7 +610,23 @@ impl Ctx<'_> {
             },
             normal_damping: match &w.normal_damping {
                 None => 0.0,
-                Some(e) => self.nonneg(s, e, "normal damping")?,
+                Some(e) => {
+                    let c = self.nonneg(s, e, "normal damping")?;
+                    if c > 0.0 && matches!(normal, NormalContact::Track { .. }) {
+                        // The track-following loads solve the wheelset's vertical balance; a
+                        // damper on each wheel's approach adds vertical forces outside it (the
+                        // approach also moves with the table's centre height, which the
+                        // prescribed vertical does not follow) and unloads wheels.
+                        return Err(Error::input(
+                            e.loc.clone(),
+                            "normal_damping acts on the elastic normal contact; with \
+                             `normal: track` the wheel loads come from the wheelset's vertical \
+                             equilibrium, which a damper on the approach would break (use \
+                             `normal: elastic`, or leave normal_damping out)",
+                        ));
+                    }
+                    c
+                }
             },
             ndof: self.ndof,
             creep_forces,

@@ -501,31 +501,32 @@ struct RawSimulation {
 
 // ---------------------------------------------------------------- conversion
 
-/// Converts serde-saphyr's character-based locations to byte spans of the source.
+/// Converts serde-saphyr's locations to byte spans of the source.
 struct Ctx {
     src: Arc<SourceFile>,
     /// The first error found by a conversion that cannot return one.
     first_error: std::cell::RefCell<Option<Error>>,
-    /// Byte offset of each character, when the file is not pure ASCII.
-    char_bytes: Option<Vec<usize>>,
 }
 
 impl Ctx {
     fn new(src: Arc<SourceFile>) -> Self {
-        let char_bytes = (!src.text.is_ascii())
-            .then(|| src.text.char_indices().map(|(b, _)| b).collect::<Vec<_>>());
         Self {
             src,
             first_error: std::cell::RefCell::new(None),
-            char_bytes,
         }
     }
 
-    fn byte(&self, char_offset: usize) -> usize {
-        match &self.char_bytes {
-            None => char_offset.min(self.src.text.len()),
-            Some(t) => t.get(char_offset).copied().unwrap_or(self.src.text.len()),
+    /// The byte offset of a span offset of serde-saphyr. Its documentation calls them
+    /// character offsets, but 0.0.16 reports bytes: after a line holding `§` (two bytes) every
+    /// column came out one too far when they were read as characters. Kept on a character
+    /// boundary in case a version counts characters after all.
+    fn byte(&self, offset: usize) -> usize {
+        let text = &self.src.text;
+        let mut b = offset.min(text.len());
+        while !text.is_char_boundary(b) {
+            b += 1;
         }
+        b
     }
 
     fn loc(&self, l: &serde_saphyr::Location) -> Location {
@@ -1448,6 +1449,25 @@ simulation:
 initial:
   sprung.z: 0.01
 ";
+
+    /// Columns stay right after lines with multi-byte characters (`§`, `—`, `²`: two and
+    /// three bytes), in comments and in values.
+    #[test]
+    fn spans_after_non_ascii_text_point_at_the_value() {
+        let text = "\
+name: quarter car — §2
+description: \"k in N/m², see §5\"
+parameters:
+  m_s: 250   # kg (§3.1 — Table 2)
+bodies:
+  - name: sprung
+    mass: m_s
+";
+        let s = parse_text(text).unwrap();
+        assert_eq!(s.parameters[0].value.loc.prefix().unwrap(), "m.yaml:4:8");
+        assert_eq!(s.bodies[0].mass.loc.prefix().unwrap(), "m.yaml:7:11");
+        assert_eq!(s.bodies[0].name.loc.prefix().unwrap(), "m.yaml:6:11");
+    }
 
     #[test]
     fn parses_a_model_with_spans() {
