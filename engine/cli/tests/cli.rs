@@ -238,3 +238,34 @@ fn normal_damping_with_track_following_contact_is_a_clear_error() {
     );
     assert!(err.contains(&at), "{err}");
 }
+
+#[test]
+fn elastic_contact_wheelset_without_suspension_finds_its_static_equilibrium() {
+    // the Klingel wheelset with its vertical free on Hertzian contact: Newton used to start
+    // at the touching height, where Hertz has no stiffness, and stopped at once
+    let src = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../models/examples/klingel_wheelset.yaml"),
+    )
+    .unwrap();
+    let elastic = src
+        .replace("free: [y, roll, yaw]", "free: [y, z, roll, yaw]")
+        .replace("    prescribed: {z: track}\n", "")
+        .replace("normal: track ", "normal: elastic");
+    assert_ne!(elastic, src);
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("elastic.yaml");
+    std::fs::write(&p, elastic).unwrap();
+    let out = dir.path().join("out");
+    let o = engine(&[
+        "run",
+        p.to_str().unwrap(),
+        "--duration",
+        "0.2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let said = text(&o.stdout) + &text(&o.stderr);
+    assert!(said.contains("static equilibrium in"), "{said}");
+}

@@ -1044,7 +1044,21 @@ impl ForceElement for WheelRail {
         // contact the height z_v + z_tab(y_r)
         let mut guesses = vec![(ws, Coord::Roll.index(), asm.g.add(track.roll, roll_tab))];
         if matches!(self.normal, NormalContact::Elastic) {
-            guesses.push((ws, Coord::Z.index(), asm.g.add(track.level, z_tab)));
+            // Not at the touching height itself: Hertz's N = K δ^{3/2} has zero stiffness at
+            // δ = 0, which leaves Newton without a direction. Start from the approach that
+            // carries the wheelset's vertical load Q = −F_z(other forces) on both wheels,
+            // δ = (Q / (K_L + K_R))^{2/3}.
+            let g = &mut *asm.g;
+            let q = g.neg(fz_other);
+            let zero = g.zero();
+            let q = g.binary(BinOp::Max, q, zero);
+            let ksum = g.add(k[0], k[1]);
+            let ratio = g.div(q, ksum);
+            let p = g.constant(2.0 / 3.0);
+            let delta = g.binary(BinOp::Pow, ratio, p);
+            let touch = g.add(track.level, z_tab);
+            let z = g.sub(touch, delta);
+            guesses.push((ws, Coord::Z.index(), z));
         }
         Ok(Emitted {
             potential,
