@@ -38,13 +38,13 @@ impl TableFn for RailTable {
         self.name
     }
     fn eval(&self, s: f64, kind: TableKind) -> f64 {
-        let r = self.rails.eval(s);
-        let p = match self.which {
-            RailCoord::YLeft => r.left.y,
-            RailCoord::ZLeft => r.left.z,
-            RailCoord::YRight => r.right.y,
-            RailCoord::ZRight => r.right.z,
+        let (right, vertical) = match self.which {
+            RailCoord::YLeft => (false, false),
+            RailCoord::ZLeft => (false, true),
+            RailCoord::YRight => (true, false),
+            RailCoord::ZRight => (true, true),
         };
+        let p = self.rails.eval_one(s, right, vertical);
         match kind {
             TableKind::Value => p.value,
             TableKind::D1 => p.d1,

@@ -186,6 +186,27 @@ impl RailIrregularities {
         }
     }
 
+    /// One rail coordinate at distance `s` (left or right rail, lateral or vertical), the
+    /// same as the matching field of [`eval`](Self::eval) at a quarter of the work: a table
+    /// node of the model needs one coordinate, and a wheelset has up to twelve such nodes.
+    #[inline]
+    pub fn eval_one(&self, s: f64, right: bool, vertical: bool) -> Sample {
+        let (a, b) = self.domain;
+        if s < a || s > b {
+            return Sample::ZERO;
+        }
+        let f = match (right, vertical) {
+            (false, false) => &self.y_left,
+            (false, true) => &self.z_left,
+            (true, false) => &self.y_right,
+            (true, true) => &self.z_right,
+        };
+        let Some(f) = f else {
+            return Sample::ZERO;
+        };
+        times(self.window(s), f.eval_in(f.interval(s), s))
+    }
+
     /// Both rails under a wheelset that is at distance `s_at_t0` at t = 0 and runs at the
     /// constant speed `speed` \[m/s\]: evaluated at `s = s_at_t0 + V·t`, with time derivatives
     /// `d/dt = V·d/ds`, `d²/dt² = V²·d²/ds²`.
@@ -371,6 +392,15 @@ mod tests {
         let mut out = [RailSample::default(); 2];
         r.eval_wheelsets(2.0, v, &[300.0, 297.5], &mut out);
         assert_eq!(out[0], st);
+        // One coordinate at a time gives the same numbers as all four (tapers and outside
+        // the record included).
+        for s in [50.0, 100.0 + 1e-9, 101.3, 130.1, 350.37, 599.9, 600.0, 700.0] {
+            let all = r.eval(s);
+            assert_eq!(r.eval_one(s, false, false), all.left.y, "{s}");
+            assert_eq!(r.eval_one(s, false, true), all.left.z, "{s}");
+            assert_eq!(r.eval_one(s, true, false), all.right.y, "{s}");
+            assert_eq!(r.eval_one(s, true, true), all.right.z, "{s}");
+        }
     }
 
     #[test]
