@@ -1507,6 +1507,12 @@ mod tests {
     /// 3× those of bdf at 1e-6 (1641 and 1922 against 793 and 560). That scaling is checked by
     /// [`assert_tolerance_proportionality`] instead.
     fn assert_agrees_within_tolerance(name: &str) {
+        assert_agrees_within(name, "100 x tol", |tol, _| 100.0 * tol);
+    }
+
+    /// Run `name` on the vertical car at tol = 1e-4 and 1e-6 against the default reference and
+    /// check each run's state error against `bound(tol, steps)`.
+    fn assert_agrees_within(name: &str, what: &str, bound: impl Fn(f64, usize) -> f64) {
         let m = vertical_car();
         let opts = CompareOptions {
             methods: vec![Method::parse(name).unwrap()],
@@ -1521,17 +1527,20 @@ mod tests {
                 .errors
                 .as_ref()
                 .unwrap_or_else(|| panic!("{name} at {:e}: {}", r.tolerance, r.status.text()));
-            let bound = 100.0 * r.tolerance;
+            let limit = bound(r.tolerance, r.stats.steps);
             eprintln!(
-                "{name} tol {:e}: state error {:.3e} = {:.1} x tol (bound 100 x tol), max channel error {:.3e}",
+                "{name} tol {:e}: {} steps, state error {:.3e} = {:.1} x tol = {:.3} x steps x tol \
+                 (bound {what} = {limit:.2e}), max channel error {:.3e}",
                 r.tolerance,
+                r.stats.steps,
                 e.state_error,
                 e.state_error / r.tolerance,
+                e.state_error / (r.stats.steps as f64 * r.tolerance),
                 e.max_error
             );
             assert!(
-                e.state_error <= bound,
-                "{name} at tol {:e}: state error {:.3e} exceeds 100 x tol = {bound:.1e}",
+                e.state_error <= limit,
+                "{name} at tol {:e}: state error {:.3e} exceeds {what} = {limit:.2e}",
                 r.tolerance,
                 e.state_error
             );
@@ -1555,35 +1564,7 @@ mod tests {
     /// below 0.001 (see [`assert_agrees_within_tolerance`], whose fixed 100 × tol allowance
     /// the order-2 methods exceed).
     fn assert_agrees_within_step_budget(name: &str) {
-        let m = vertical_car();
-        let opts = CompareOptions {
-            methods: vec![Method::parse(name).unwrap()],
-            tolerances: vec![1e-4, 1e-6],
-            timing: untimed(),
-            ..CompareOptions::default()
-        };
-        let c = compare(&m, &opts).unwrap();
-        assert!(c.reference.check_errors.state_error < 1e-6);
-        for r in &c.runs {
-            let e = r
-                .errors
-                .as_ref()
-                .unwrap_or_else(|| panic!("{name} at {:e}: {}", r.tolerance, r.status.text()));
-            let budget = r.stats.steps as f64 * r.tolerance;
-            eprintln!(
-                "{name} tol {:e}: {} steps, state error {:.3e} = {:.3} x steps x tol",
-                r.tolerance,
-                r.stats.steps,
-                e.state_error,
-                e.state_error / budget
-            );
-            assert!(
-                e.state_error <= budget,
-                "{name} at tol {:e}: state error {:.3e} exceeds steps x tol = {budget:.2e}",
-                r.tolerance,
-                e.state_error
-            );
-        }
+        assert_agrees_within(name, "steps x tol", |tol, steps| steps as f64 * tol);
     }
 
     #[test]

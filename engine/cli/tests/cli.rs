@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{engine, text};
+use common::{engine, model_text, text, write_model};
 
 #[test]
 fn check_reports_the_dof_table() {
@@ -215,20 +215,14 @@ fn derailment_event_stops_a_wheelset_pushed_onto_its_flange() {
 fn normal_damping_with_track_following_contact_is_a_clear_error() {
     // the seed wheelset (normal: track) with a damper on the approach: its loads come from the
     // vertical equilibrium, which that damper would break (it unloaded wheels before)
-    let src = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../models/examples/wheelset.yaml"),
-    )
-    .unwrap();
+    let src = model_text("models/examples/wheelset.yaml");
     let line = src
         .lines()
         .position(|l| l.trim_start().starts_with("normal: track"))
         .expect("the seed wheelset has a track-following contact");
     let mut lines: Vec<&str> = src.lines().collect();
     lines.insert(line + 1, "    normal_damping: 3e4");
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("damped.yaml");
-    std::fs::write(&p, lines.join("\n")).unwrap();
+    let (_dir, p) = write_model("damped.yaml", &lines.join("\n"));
     let o = engine(&["check", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
     let err = text(&o.stderr);
@@ -243,19 +237,13 @@ fn normal_damping_with_track_following_contact_is_a_clear_error() {
 fn elastic_contact_wheelset_without_suspension_finds_its_static_equilibrium() {
     // the Klingel wheelset with its vertical free on Hertzian contact: Newton used to start
     // at the touching height, where Hertz has no stiffness, and stopped at once
-    let src = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../models/examples/klingel_wheelset.yaml"),
-    )
-    .unwrap();
+    let src = model_text("models/examples/klingel_wheelset.yaml");
     let elastic = src
         .replace("free: [y, roll, yaw]", "free: [y, z, roll, yaw]")
         .replace("    prescribed: {z: track}\n", "")
         .replace("normal: track ", "normal: elastic");
     assert_ne!(elastic, src);
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("elastic.yaml");
-    std::fs::write(&p, elastic).unwrap();
+    let (dir, p) = write_model("elastic.yaml", &elastic);
     let out = dir.path().join("out");
     let o = engine(&[
         "run",

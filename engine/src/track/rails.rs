@@ -394,7 +394,16 @@ mod tests {
         assert_eq!(out[0], st);
         // One coordinate at a time gives the same numbers as all four (tapers and outside
         // the record included).
-        for s in [50.0, 100.0 + 1e-9, 101.3, 130.1, 350.37, 599.9, 600.0, 700.0] {
+        for s in [
+            50.0,
+            100.0 + 1e-9,
+            101.3,
+            130.1,
+            350.37,
+            599.9,
+            600.0,
+            700.0,
+        ] {
             let all = r.eval(s);
             assert_eq!(r.eval_one(s, false, false), all.left.y, "{s}");
             assert_eq!(r.eval_one(s, false, true), all.left.z, "{s}");

@@ -23,3 +23,16 @@ pub fn repo() -> PathBuf {
 pub fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
+
+/// A shipped model file's text (path from the repository root), to be varied by a test.
+pub fn model_text(rel: &str) -> String {
+    std::fs::read_to_string(repo().join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+/// Write `text` as `name` into a fresh temporary directory (kept alive by the returned guard).
+pub fn write_model(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let p = dir.path().join(name);
+    std::fs::write(&p, text).expect("model written");
+    (dir, p)
+}
