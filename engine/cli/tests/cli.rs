@@ -163,18 +163,7 @@ fn numerical_failure_names_time_and_states_and_keeps_results() {
 /// the element, the wheel and the limit, exit code 3, and keep the results up to the stop.
 #[test]
 fn derailment_event_stops_a_wheelset_pushed_onto_its_flange() {
-    let shipped = std::fs::read_to_string(common::repo().join("models/examples/wheelset.yaml"))
-        .expect("shipped wheelset model");
-    let push = "\n  - {name: push, type: force_law, from: ground, to: ws, direction: y, \
-                force: \"20000 * min(t / 1.0, 1)\"}\n\noutputs:";
-    assert!(shipped.contains("\noutputs:") && shipped.contains("  ws.y: 0.005\n"));
-    let model =
-        shipped
-            .replacen("\noutputs:", push, 1)
-            .replacen("  ws.y: 0.005\n", "  ws.y: 0\n", 1);
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("derail.yaml");
-    std::fs::write(&p, model).unwrap();
+    let (dir, p) = write_model("derail.yaml", &derailing_wheelset());
     let out = dir.path().join("out");
     let o = engine(&["run", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let err = text(&o.stderr);
@@ -209,6 +198,55 @@ fn derailment_event_stops_a_wheelset_pushed_onto_its_flange() {
         last[0],
         last[col]
     );
+}
+
+/// The seed wheelset, centred, pushed sideways by a force ramp of 20 kN over 1 s: it climbs
+/// onto its right flange and the derailment event stops the run near t = 0.29 s.
+fn derailing_wheelset() -> String {
+    let shipped = model_text("models/examples/wheelset.yaml");
+    let push = "\n  - {name: push, type: force_law, from: ground, to: ws, direction: y, \
+                force: \"20000 * min(t / 1.0, 1)\"}\n\noutputs:";
+    assert!(shipped.contains("\noutputs:") && shipped.contains("  ws.y: 0.005\n"));
+    shipped
+        .replacen("\noutputs:", push, 1)
+        .replacen("  ws.y: 0.005\n", "  ws.y: 0\n", 1)
+}
+
+/// Issue 6 point 4: a model event stops every integrator alike — the same event, at the same
+/// time to within a step (events are checked at the end of each accepted step, so a method
+/// stops at most one of its steps after the crossing; the steps here are well below 1 ms).
+#[test]
+fn derailment_event_stops_every_integrator_at_the_same_place() {
+    let (dir, p) = write_model("derail.yaml", &derailing_wheelset());
+    let mut stops = Vec::new();
+    for method in ["bdf", "esdirk34", "tr-bdf2", "dopri5", "rk4", "gen-alpha"] {
+        let out = dir.path().join(method);
+        let o = engine(&[
+            "run",
+            p.to_str().unwrap(),
+            "--integrator",
+            method,
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        let err = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(3), "{method}: {err}");
+        assert!(
+            err.contains("contact: derailment quotient Y/Q of the right wheel above"),
+            "{method}: {err}"
+        );
+        let t: f64 = err
+            .split("integration ended at t = ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|x| x.parse().ok())
+            .unwrap_or_else(|| panic!("{method}: no stop time in {err}"));
+        stops.push((method, t));
+    }
+    let first = stops.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
+    let last = stops.iter().map(|s| s.1).fold(0.0, f64::max);
+    assert!(first > 0.25 && last - first < 1e-3, "{stops:?}");
 }
 
 #[test]
