@@ -139,11 +139,13 @@ pub fn run_preamble(model: &Model, end: RunEnd<'_>) -> String {
 }
 
 /// Apply the model's analysis to the run written in `out_dir` (completed, or stopped early
-/// with its results kept); `None` when the model has no `analysis:` section.
+/// with its results kept); `None` when the model has no `analysis:` section. `extra_markdown`
+/// goes into the report after the run statistics (`engine run` puts the linear modes there).
 pub fn post_process(
     model: &Model,
     end: RunEnd<'_>,
     out_dir: &Path,
+    extra_markdown: Option<&str>,
 ) -> Result<Option<PostProcessed>, Error> {
     let Some(cfg) = effective_config(model) else {
         return Ok(None);
@@ -161,7 +163,7 @@ pub fn post_process(
         &channels,
         &results,
         &cfg,
-        &run_preamble(model, end),
+        &(run_preamble(model, end) + extra_markdown.unwrap_or("")),
     )?);
     Ok(Some(PostProcessed {
         results,

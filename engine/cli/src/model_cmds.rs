@@ -130,6 +130,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
                     &m,
                     engine::postprocess::RunEnd::Failed(&msg),
                     &out_dir,
+                    None,
                 ) {
                     Ok(Some(pp)) if !a.quiet => {
                         eprintln!("report of the partial run: {}", pp.report_path.display());
@@ -176,9 +177,17 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
             r.summary_path.display()
         );
     }
-    if let Some(pp) =
-        engine::postprocess::post_process(&m, engine::postprocess::RunEnd::Completed(&r), &out_dir)?
-        && !a.quiet
+    let modes = if engine::postprocess::effective_config(&m).is_some() {
+        Some(linear_modes_section(a, &out_dir))
+    } else {
+        None
+    };
+    if let Some(pp) = engine::postprocess::post_process(
+        &m,
+        engine::postprocess::RunEnd::Completed(&r),
+        &out_dir,
+        modes.as_deref(),
+    )? && !a.quiet
     {
         crate::analyze::print_results(&pp.results);
         println!(
@@ -189,4 +198,37 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         );
     }
     Ok(())
+}
+
+/// The report's modes section: the model linearised at its static equilibrium on the ideal
+/// tangent track, as `engine stability` does (the track's irregularities would move the
+/// equilibrium off centre), with `modes.csv` written beside the results. A model that cannot
+/// be linearised gets a note instead: the run itself has succeeded.
+fn linear_modes_section(a: &RunArgs, out_dir: &Path) -> String {
+    let modes = (|| -> Result<_, Error> {
+        let mut spec = crate::stability::load_spec(&a.model, &a.set)?;
+        let without_track = spec.track.take().is_some();
+        let model = engine::compile::compile(&spec)?;
+        let lin = engine::stability::linearise(&model)?;
+        let modes = engine::stability::modes_of(&lin)?;
+        engine::output::write_atomic(
+            &out_dir.join("modes.csv"),
+            crate::stability::modes_csv(&modes).as_bytes(),
+        )?;
+        Ok((modes, without_track, model.speed))
+    })();
+    match modes {
+        Ok((modes, without_track, speed)) => format!(
+            "## Linear modes\n\nEigenvalues of the Jacobian at the static equilibrium at {:.1} \
+             km/h{} (`engine stability` for a speed sweep and the critical speed; also `modes.csv`):\n\n{}\n",
+            speed * 3.6,
+            if without_track {
+                ", on the ideal tangent track (the irregularities left out)"
+            } else {
+                ""
+            },
+            engine::analysis::report::modes_table(&modes, 0.1, 4)
+        ),
+        Err(e) => format!("## Linear modes\n\nNot computed: {e}\n\n"),
+    }
 }

@@ -64,7 +64,7 @@ fn dominant_text(m: &Mode) -> String {
         .join("; ")
 }
 
-fn modes_csv(modes: &[Mode]) -> String {
+pub(crate) fn modes_csv(modes: &[Mode]) -> String {
     let mut s = String::from(
         "mode,natural_frequency [Hz],damped_frequency [Hz],damping_ratio [-],re_lambda [1/s],im_lambda [1/s],dominant\n",
     );
@@ -138,7 +138,10 @@ fn critical_text(sweep: &SpeedSweep) -> String {
 
 /// Load a model file with its `--set name=value` overrides (as `engine run` does), without
 /// compiling: the sweep recompiles it per speed.
-fn load_spec(path: &std::path::Path, set: &[String]) -> Result<engine::spec::Spec, Error> {
+pub(crate) fn load_spec(
+    path: &std::path::Path,
+    set: &[String],
+) -> Result<engine::spec::Spec, Error> {
     let mut spec = engine::load::load_model(path)?;
     for s in set {
         let Some((name, value)) = s.split_once('=') else {

@@ -295,3 +295,34 @@ fn elastic_contact_wheelset_without_suspension_finds_its_static_equilibrium() {
     let said = text(&o.stdout) + &text(&o.stderr);
     assert!(said.contains("static equilibrium in"), "{said}");
 }
+
+/// Issue 7 point 2: the report of a run holds the modes table (the model linearised at its
+/// static equilibrium on the ideal track), and `modes.csv` is written beside the results.
+#[test]
+fn run_report_has_the_linear_modes_of_the_corail() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("corail");
+    let o = engine(&[
+        "run",
+        "models/corail.yaml",
+        "--duration",
+        "0.5",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("## Linear modes"), "{report}");
+    assert!(report.contains("on the ideal tangent track"), "{report}");
+    let csv = std::fs::read_to_string(out.join("modes.csv")).unwrap();
+    assert!(csv.starts_with("mode,natural_frequency [Hz]"), "{csv}");
+    // 27 degrees of freedom: 54 states, one row per real mode or conjugate pair
+    let rows = csv.lines().count() - 1;
+    assert!((27..=54).contains(&rows), "{rows} modes");
+    // the car body's lateral modes near 0.4 Hz are among them (engine stability: 0.41 Hz)
+    assert!(
+        csv.lines().skip(1).any(|l| l.contains("carbody.y")),
+        "{csv}"
+    );
+}

@@ -119,6 +119,7 @@ fn corail_psd_peaks() -> Result<Outcome, Error> {
         &model,
         engine::postprocess::RunEnd::Completed(&run),
         &dir,
+        None,
     )?
     .ok_or_else(|| Error::Numerical("models/corail.yaml has no analysis section".to_string()))?;
     let _ = std::fs::remove_dir_all(&dir);
