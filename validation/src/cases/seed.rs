@@ -9,6 +9,15 @@
 //!   conicity calculation against a reference, applied here to the paper's values. The
 //!   differences and their explanation are in `validation/contact_geometry.md` §3.
 //!
+//! - `seed.section2.single_wheelset`: the seed's section-2 experiment (figures 19–20), the
+//!   wheelset of Table 1 on S1002/54E1 released from 5 mm on a perfect track. The paper gives
+//!   no numbers, only its two findings, which are checked: without creep forces
+//!   (`models/examples/wheelset_no_creep.yaml`) the motion is a sustained oscillation — nothing
+//!   dissipates energy, so each lateral peak equals the first (relative 1e-4, the integration
+//!   allowance at rtol 1e-9 over two periods) and the two half-periods are equal; with
+//!   Kalker's creep forces (`models/examples/wheelset.yaml`) the run ends in a derailment event
+//!   (wheel lift-off or Y/Q above Nadal's limit).
+//!
 //! - `seed.corail.psd_peaks` (slow): `models/corail.yaml` run over its 1750 m at 114 km/h and
 //!   post-processed by its own `analysis:` section; the strongest PSD peak of the wheelset
 //!   lateral, bogie lateral, bogie vertical and car-body vertical accelerations against the
@@ -157,6 +166,119 @@ fn corail_psd_peaks() -> Result<Outcome, Error> {
     Ok(out)
 }
 
+const SEED_SECTION2_SOURCE: &str = "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7):944–956, \
+     section 2 (figures 19–20): released from 5 mm, the wheelset moves sinusoidally without \
+     creep forces and may derail with them";
+
+/// Local extrema (time, value) of a sampled signal.
+fn extrema(t: &[f64], x: &[f64]) -> Vec<(f64, f64)> {
+    (1..x.len().saturating_sub(1))
+        .filter(|&k| (x[k] - x[k - 1]) * (x[k + 1] - x[k]) < 0.0)
+        .map(|k| (t[k], x[k]))
+        .collect()
+}
+
+fn single_wheelset() -> Result<Outcome, Error> {
+    use engine::simulate::{sample, start_state};
+    use solvers::{FailureKind, Method, Settings};
+    let numerical = |m: String| Error::Numerical(m);
+    let load = |rel: &str| -> Result<engine::model::Model, Error> {
+        engine::compile::compile(&engine::load::load_model(&crate::data::repo_path(rel))?)
+    };
+    let settings = Settings {
+        rtol: 1e-9,
+        atol: 1e-12,
+        ..Settings::default()
+    };
+    let times: Vec<f64> = (0..=6000).map(|k| f64::from(k) * 1e-3).collect();
+
+    // without creep forces: a sustained oscillation
+    let m = load("models/examples/wheelset_no_creep.yaml")?;
+    let (y0, _) = start_state(&m)?;
+    let iy = (0..m.ndof())
+        .find(|&i| m.dofs[i].name == "ws.y")
+        .ok_or_else(|| numerical("no ws.y in the wheelset model".into()))?;
+    let s = sample(&m, &y0, &times, Method::Bdf, &settings)
+        .map_err(|f| numerical(format!("the run without creep stopped: {f:?}")))?;
+    let y: Vec<f64> = s.states.iter().map(|x| x[iy]).collect();
+    let ext = extrema(&s.times, &y);
+    let maxima: Vec<(f64, f64)> = ext.iter().copied().filter(|e| e.1 > 0.0).collect();
+    let minima: Vec<(f64, f64)> = ext.iter().copied().filter(|e| e.1 < 0.0).collect();
+    if maxima.len() < 2 || minima.len() < 2 {
+        return Err(numerical(format!(
+            "{} maxima and {} minima of ws.y in 6 s",
+            maxima.len(),
+            minima.len()
+        )));
+    }
+    let y_start = y0[iy];
+    let mut checks = vec![
+        Check::new(
+            "no creep: last lateral peak vs the 5 mm release",
+            maxima[maxima.len() - 1].1,
+            y_start,
+            Tolerance::Relative(1e-4),
+            "m",
+        )
+        .with_note(format!(
+            "peaks at {}",
+            maxima
+                .iter()
+                .map(|(t, v)| format!("{:.3} s: {:.5} mm", t, v * 1e3))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+        Check::new(
+            "no creep: second trough vs the first",
+            minima[1].1,
+            minima[0].1,
+            Tolerance::Relative(1e-4),
+            "m",
+        ),
+        Check::new(
+            "no creep: period trough to trough vs peak to peak",
+            minima[1].0 - minima[0].0,
+            maxima[1].0 - maxima[0].0,
+            Tolerance::Absolute(2e-3),
+            "s",
+        )
+        .with_note("sampled every 1 ms: the extrema are located to ±1 ms"),
+    ];
+
+    // with Kalker's creep forces: the run ends in a derailment event
+    let m = load("models/examples/wheelset.yaml")?;
+    let (y0, _) = start_state(&m)?;
+    let (stopped, note) = match sample(&m, &y0, &times, Method::Bdf, &settings) {
+        Ok(_) => (0.0, "ran 6 s without an event".to_string()),
+        Err(f) => match &f.kind {
+            FailureKind::Stopped(why)
+                if why.contains("lift-off") || why.contains("derailment quotient") =>
+            {
+                (1.0, format!("stopped at t = {:.3} s: {why}", f.t))
+            }
+            other => (
+                0.0,
+                format!("ended at t = {:.3} s otherwise: {other:?}", f.t),
+            ),
+        },
+    };
+    checks.push(
+        Check::new(
+            "with creep: the run ends in a derailment event (1 = yes)",
+            stopped,
+            1.0,
+            Tolerance::Absolute(0.0),
+            "-",
+        )
+        .with_note(note),
+    );
+    Ok(Outcome::from(checks).with_note(
+        "the seed gives its figures without numbers; the amplitudes and periods are the \
+         engine's own (the no-creep peaks alternate 5.000 and −4.989 mm: the motion is not exactly \
+         symmetric about y = 0; not investigated)",
+    ))
+}
+
 pub fn cases() -> Vec<Case> {
     vec![
         Case::new(
@@ -166,6 +288,12 @@ pub fn cases() -> Vec<Case> {
             corail_psd_peaks,
         )
         .slow(),
+        Case::new(
+            "seed.section2.single_wheelset",
+            "Seed section 2: the single wheelset released from 5 mm, without and with creep forces",
+            SEED_SECTION2_SOURCE,
+            single_wheelset,
+        ),
         Case::new(
             "seed.table2.no_roll",
             "Seed Table 2: S1002 on 54E1 1:20, equivalent conicity, no wheelset roll",
