@@ -7,9 +7,9 @@ use clap::Args;
 use engine::diag::Error;
 use solvers::Method;
 
-/// Load and compile a model file of any supported format, with parameter overrides
-/// `name=value`.
-pub fn load(path: &Path, set: &[String]) -> Result<engine::model::Model, Error> {
+/// Load a model file of any supported format with its parameter overrides `name=value`,
+/// without compiling it.
+pub fn load_spec(path: &Path, set: &[String]) -> Result<engine::spec::Spec, Error> {
     let mut spec = engine::load::load_model(path)?;
     for s in set {
         let Some((name, value)) = s.split_once('=') else {
@@ -20,7 +20,13 @@ pub fn load(path: &Path, set: &[String]) -> Result<engine::model::Model, Error> 
         };
         spec.set_parameter(name.trim(), value.trim())?;
     }
-    engine::compile::compile(&spec)
+    Ok(spec)
+}
+
+/// Load and compile a model file of any supported format, with parameter overrides
+/// `name=value`.
+pub fn load(path: &Path, set: &[String]) -> Result<engine::model::Model, Error> {
+    engine::compile::compile(&load_spec(path, set)?)
 }
 
 #[derive(Args, Debug)]
@@ -103,7 +109,8 @@ fn positive(v: Option<f64>, what: &str) -> Result<Option<f64>, Error> {
 }
 
 pub fn run(a: &RunArgs) -> Result<(), Error> {
-    let m = load(&a.model, &a.set)?;
+    let spec = load_spec(&a.model, &a.set)?;
+    let m = engine::compile::compile(&spec)?;
     let stem = a
         .model
         .file_stem()
@@ -178,7 +185,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         );
     }
     let modes = if engine::postprocess::effective_config(&m).is_some() {
-        Some(linear_modes_section(a, &out_dir))
+        Some(linear_modes_section(spec, &out_dir))
     } else {
         None
     };
@@ -204,9 +211,8 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
 /// tangent track, as `engine stability` does (the track's irregularities would move the
 /// equilibrium off centre), with `modes.csv` written beside the results. A model that cannot
 /// be linearised gets a note instead: the run itself has succeeded.
-fn linear_modes_section(a: &RunArgs, out_dir: &Path) -> String {
+fn linear_modes_section(mut spec: engine::spec::Spec, out_dir: &Path) -> String {
     let modes = (|| -> Result<_, Error> {
-        let mut spec = crate::stability::load_spec(&a.model, &a.set)?;
         let without_track = spec.track.take().is_some();
         let model = engine::compile::compile(&spec)?;
         let lin = engine::stability::linearise(&model)?;

@@ -136,22 +136,6 @@ fn critical_text(sweep: &SpeedSweep) -> String {
     }
 }
 
-/// Load a model file with its `--set name=value` overrides (as `engine run` does), without
-/// compiling: the sweep recompiles it per speed.
-pub(crate) fn load_spec(
-    path: &std::path::Path,
-    set: &[String],
-) -> Result<engine::spec::Spec, Error> {
-    let mut spec = engine::load::load_model(path)?;
-    for s in set {
-        let Some((name, value)) = s.split_once('=') else {
-            return Err(bad(format!("--set expects name=value, found '{s}'")));
-        };
-        spec.set_parameter(name.trim(), value.trim())?;
-    }
-    Ok(spec)
-}
-
 pub fn run(a: &StabilityArgs) -> Result<(), Error> {
     let speeds =
         stability::parse_speeds_kmh(&a.speeds).map_err(|m| bad(format!("--speeds: {m}")))?;
@@ -180,7 +164,7 @@ pub fn run(a: &StabilityArgs) -> Result<(), Error> {
             )));
         }
     }
-    let spec = load_spec(&a.model, &a.set)?;
+    let spec = crate::model_cmds::load_spec(&a.model, &a.set)?;
     // Linear stability is about the vehicle on the ideal tangent track: the irregularities of a
     // `track:` section would move the equilibrium off centre (the nonlinear ramp keeps them).
     let mut linear_spec = spec.clone();

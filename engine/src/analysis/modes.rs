@@ -254,6 +254,12 @@ pub struct StabilityScan {
     pub unstable_at_first_speed: bool,
 }
 
+/// The modes of a state matrix whose coordinates have no names (`x0`, `x1`, …).
+fn unnamed_modes(a: &Mat<f64>) -> Result<Vec<Mode>, Error> {
+    let names: Vec<String> = (0..a.nrows()).map(|i| format!("x{i}")).collect();
+    compute_modes(a.as_ref(), &names)
+}
+
 /// Scan `speeds` (increasing), evaluate the least-damped oscillatory mode of
 /// `state_matrix(speed)`, and refine the first stable → unstable crossing by bisection on the
 /// sign of its damping ratio.
@@ -271,10 +277,7 @@ where
         ));
     }
     let mut eval = |v: f64| -> Result<ScanPoint, Error> {
-        let a = state_matrix(v)?;
-        let n = a.nrows();
-        let names: Vec<String> = (0..n).map(|i| format!("x{i}")).collect();
-        let modes = compute_modes(a.as_ref(), &names)?;
+        let modes = unnamed_modes(&state_matrix(v)?)?;
         let m = least_damped(&modes, opts.min_frequency_hz).ok_or_else(|| {
             Error::Numerical(format!(
                 "no oscillatory mode above {} Hz at {v} m/s",
@@ -314,9 +317,7 @@ where
         // mode without dampers) can be less damped than it, so the interpolation and the report
         // follow the unstable mode, found by its frequency.
         let mut unstable_mode = |v: f64| -> Result<Mode, Error> {
-            let a = state_matrix(v)?;
-            let names: Vec<String> = (0..a.nrows()).map(|i| format!("x{i}")).collect();
-            let modes = compute_modes(a.as_ref(), &names)?;
+            let modes = unnamed_modes(&state_matrix(v)?)?;
             nearest_in_frequency(&modes, opts.min_frequency_hz, hi.frequency_hz)
                 .cloned()
                 .ok_or_else(|| {
