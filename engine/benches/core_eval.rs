@@ -42,5 +42,30 @@ fn bench_eval(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_eval);
+/// The Corail (27 DOF, eight wheel–rail contacts on S1002/54E1, track irregularities): the
+/// three evaluations an implicit step makes — right-hand side, Jacobian values and the event
+/// functions checked after every accepted step — at a state off the equilibrium.
+fn bench_corail(c: &mut Criterion) {
+    let m = model("models/corail.yaml");
+    let eq = engine::simulate::static_equilibrium(&m).unwrap();
+    let mut y = eq.state.clone();
+    let nd = m.ndof();
+    for (i, v) in y.iter_mut().enumerate().skip(nd) {
+        *v = 1e-3 * (i as f64).sin(); // small velocities: non-zero creepages
+    }
+    let mut data = m.data();
+    let mut f = vec![0.0; m.nstates()];
+    let mut j = vec![0.0; m.jac_pattern.nnz()];
+    c.bench_function("corail rhs", |b| {
+        b.iter(|| m.eval_rhs(&mut data, black_box(1.0), black_box(&y), &mut f));
+    });
+    c.bench_function("corail jacobian", |b| {
+        b.iter(|| m.eval_jacobian(&mut data, black_box(1.0), black_box(&y), &mut j));
+    });
+    c.bench_function("corail events", |b| {
+        b.iter(|| m.triggered_event(&mut data, black_box(1.0), black_box(&y)));
+    });
+}
+
+criterion_group!(benches, bench_eval, bench_corail);
 criterion_main!(benches);

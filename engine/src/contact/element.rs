@@ -37,7 +37,7 @@ use std::sync::Arc;
 use nalgebra::{Const, SVector, U1};
 use num_dual::{Derivative, DualSVec64};
 
-use super::creep_force::{ContactInput, ContactMechanics, CreepInput};
+use super::creep_force::{ContactMechanics, CreepInput};
 use super::hertz::{HertzTable, Material};
 use super::kalker::KalkerCoefficients;
 use super::table::ContactTable;
@@ -132,8 +132,22 @@ impl TableFn for ColumnTable {
         &self.name
     }
     fn eval(&self, y: f64, kind: TableKind) -> f64 {
-        let n = self.values.len();
         let (k, t) = self.segment(y);
+        self.eval_in(k, t, kind)
+    }
+    fn eval_kinds(&self, y: f64, kinds: &[TableKind], out: &mut [f64]) {
+        let (k, t) = self.segment(y);
+        for (o, kind) in out.iter_mut().zip(kinds) {
+            *o = self.eval_in(k, t, *kind);
+        }
+    }
+}
+
+impl ColumnTable {
+    /// The quantity `kind` at `t` of segment `k` (as [`ColumnTable::segment`] gives them).
+    #[inline]
+    fn eval_in(&self, k: usize, t: f64, kind: TableKind) -> f64 {
+        let n = self.values.len();
         // linear extrapolation with the end slopes
         if !(0.0..=1.0).contains(&t) {
             let (i, dt) = if t < 0.0 {
@@ -194,42 +208,45 @@ fn gradient<const N: usize>(d: DualSVec64<N>) -> [f64; N] {
     v.into()
 }
 
-/// Hertz constant K_H of N = K_H δ^{3/2} from the relative curvatures: inputs [A, B].
+/// Hertz's contact shape from the relative curvatures: inputs [A, B], outputs
+/// [K_H, a₁, b₁] — the constant of N = K_H δ^{3/2} and the ellipse's semi-axes under 1 N
+/// (`a = a₁ N^{1/3}`), so that the shape (elliptic integrals of A/B) is computed once per
+/// contact and evaluation, for the normal load and for the creep forces.
 #[derive(Debug)]
-struct HertzConstantFn {
+struct HertzShapeFn {
     material: Material,
 }
 
-impl ExternalFn for HertzConstantFn {
+impl HertzShapeFn {
+    fn outputs<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, a: D, b: D) -> [D; 3] {
+        match HertzTable::global().shape(a, b) {
+            Ok(s) => {
+                let (a1, b1) = s.unit_semi_axes(&self.material);
+                [s.hertz_constant(&self.material), a1, b1]
+            }
+            Err(_) => [D::from(f64::NAN); 3],
+        }
+    }
+}
+
+impl ExternalFn for HertzShapeFn {
     fn name(&self) -> &'static str {
-        "hertz_constant"
+        "hertz_shape"
     }
     fn n_in(&self) -> usize {
         2
     }
     fn n_out(&self) -> usize {
-        1
+        3
     }
     fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
-        let table = HertzTable::global();
         match jac {
-            None => {
-                out[0] = table
-                    .shape(x[0], x[1])
-                    .map_or(f64::NAN, |s| s.hertz_constant(&self.material));
-            }
+            None => out.copy_from_slice(&self.outputs(x[0], x[1])),
             Some(j) => {
                 let v = seeded([x[0], x[1]]);
-                match table.shape(v[0], v[1]) {
-                    Ok(s) => {
-                        let k = s.hertz_constant(&self.material);
-                        out[0] = k.re;
-                        j.copy_from_slice(&gradient(k));
-                    }
-                    Err(_) => {
-                        out[0] = f64::NAN;
-                        j.fill(f64::NAN);
-                    }
+                for (o, d) in self.outputs(v[0], v[1]).iter().enumerate() {
+                    out[o] = d.re;
+                    j[2 * o..2 * o + 2].copy_from_slice(&gradient(*d));
                 }
             }
         }
@@ -240,6 +257,13 @@ impl ExternalFn for HertzConstantFn {
 #[inline]
 fn pow15(u: f64) -> f64 {
     u * u.sqrt()
+}
+
+/// u^{2/3} for u ≥ 0, as ∛u²: a cube root is several times cheaper than `powf`.
+#[inline]
+fn pow23(u: f64) -> f64 {
+    let c = u.cbrt();
+    c * c
 }
 
 /// Normal loads of a wheelset whose vertical is prescribed: inputs
@@ -265,9 +289,8 @@ impl QuasiStaticNormalFn {
         let ck = c[0] * k[0] + c[1] * k[1];
         // bracket: at lo both wheels are unloaded, at hi the load is reached by one wheel alone
         let mut lo = -d[0].max(d[1]);
-        let mut hi =
-            -d[0].min(d[1]) + (q / (c[0] * k[0]).min(c[1] * k[1]).max(1e-300)).powf(2.0 / 3.0);
-        let mut x = (q / ck).powf(2.0 / 3.0) - 0.5 * (d[0] + d[1]);
+        let mut hi = -d[0].min(d[1]) + pow23(q / (c[0] * k[0]).min(c[1] * k[1]).max(1e-300));
+        let mut x = pow23(q / ck) - 0.5 * (d[0] + d[1]);
         if !(x > lo && x < hi) {
             x = 0.5 * (lo + hi);
         }
@@ -353,14 +376,37 @@ impl ExternalFn for QuasiStaticNormalFn {
     }
 }
 
-/// Creep forces and the contact ellipse: inputs [N, A, B, ξx, ξy, φ], outputs
-/// [Fx, Fy, Mz, a, b]. The creepages are multiplied by `creep_scale` before the law sees
-/// them (a factor on every creep coefficient of the linear and saturated-linear laws).
+/// Creep forces and the contact ellipse: inputs [N, a₁, b₁, ξx, ξy, φ] (a₁, b₁ from
+/// [`HertzShapeFn`]), outputs [Fx, Fy, Mz, a, b] with Hertz's `a = a₁ N^{1/3}`,
+/// `b = b₁ N^{1/3}`. The creepages are multiplied by `creep_scale` before the law sees them
+/// (a factor on every creep coefficient of the linear and saturated-linear laws).
 #[derive(Debug)]
 struct CreepFn {
     mechanics: Arc<ContactMechanics>,
     friction: f64,
     creep_scale: f64,
+}
+
+impl CreepFn {
+    fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 6]) -> [D; 5] {
+        if !(x[0].re() > 0.0) {
+            // no load: no ellipse and no creep forces (Hertz's contact "none")
+            return [D::zero(); 5];
+        }
+        let scale = x[0].cbrt();
+        let (a, b) = (x[1] * scale, x[2] * scale);
+        let k = self.creep_scale;
+        let f = self.mechanics.creep_forces(&CreepInput {
+            normal_force: x[0],
+            a,
+            b,
+            xi_x: x[3] * k,
+            xi_y: x[4] * k,
+            phi: x[5] * k,
+            mu: D::from(self.friction),
+        });
+        [f.fx, f.fy, f.mz, a, b]
+    }
 }
 
 impl ExternalFn for CreepFn {
@@ -374,58 +420,15 @@ impl ExternalFn for CreepFn {
         5
     }
     fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
-        let k = self.creep_scale;
-        let inp = ContactInput {
-            normal_force: x[0],
-            a_curv: x[1],
-            b_curv: x[2],
-            xi_x: k * x[3],
-            xi_y: k * x[4],
-            phi: k * x[5],
-            mu: self.friction,
-        };
+        let xs: [f64; 6] = std::array::from_fn(|i| x[i]);
         match jac {
-            None => match self.mechanics.contact(&inp) {
-                Ok(r) => out.copy_from_slice(&[
-                    r.forces.fx,
-                    r.forces.fy,
-                    r.forces.mz,
-                    r.hertz.a,
-                    r.hertz.b,
-                ]),
-                Err(_) => out.fill(f64::NAN),
-            },
-            Some(j) => match self.mechanics.contact_with_jacobian(&inp) {
-                Ok(r) => {
-                    let v = r.value;
-                    out.copy_from_slice(&[
-                        v.forces.fx,
-                        v.forces.fy,
-                        v.forces.mz,
-                        v.hertz.a,
-                        v.hertz.b,
-                    ]);
-                    let rows = [
-                        r.d_forces[0],
-                        r.d_forces[1],
-                        r.d_forces[2],
-                        r.d_hertz[0],
-                        r.d_hertz[1],
-                    ];
-                    for (o, row) in rows.iter().enumerate() {
-                        // the seventh input (μ) is a constant of the element; the creepage
-                        // columns carry the chain-rule factor of the scale
-                        j[o * 6..o * 6 + 6].copy_from_slice(&row[..6]);
-                        for c in 3..6 {
-                            j[o * 6 + c] *= k;
-                        }
-                    }
+            None => out.copy_from_slice(&self.forces(xs)),
+            Some(j) => {
+                for (o, d) in self.forces(seeded(xs)).iter().enumerate() {
+                    out[o] = d.re;
+                    j[o * 6..o * 6 + 6].copy_from_slice(&gradient(*d));
                 }
-                Err(_) => {
-                    out.fill(f64::NAN);
-                    j.fill(f64::NAN);
-                }
-            },
+            }
         }
     }
 }
@@ -710,7 +713,7 @@ impl ForceElement for WheelRail {
         };
         let roll_tab = tab(g, &c.roll, y_r);
         let z_tab = tab(g, &c.z, y_r);
-        let hertz_fn = g.add_func(Arc::new(HertzConstantFn {
+        let hertz_fn = g.add_func(Arc::new(HertzShapeFn {
             material: self.material,
         }));
         let creep_fn = g.add_func(Arc::new(CreepFn {
@@ -738,6 +741,8 @@ impl ForceElement for WheelRail {
         let mut yc = [zero; 2];
         let mut a_curv = [zero; 2];
         let mut b_curv = [zero; 2];
+        // Hertz's semi-axes under 1 N
+        let mut unit_axes = [[zero; 2]; 2];
         let mut k = [zero; 2];
         let mut approach = [zero; 2];
         // N0, a0, b0, C11, C22, C23 per wheel when the mechanics are tabulated
@@ -773,6 +778,7 @@ impl ForceElement for WheelRail {
                 b_curv[i] = g.binary(BinOp::Max, b_raw, bmin);
                 let call = g.call_site(hertz_fn, vec![a_curv[i], b_curv[i]]);
                 k[i] = g.call_output(call, 0);
+                unit_axes[i] = [g.call_output(call, 1), g.call_output(call, 2)];
             }
             // approach along the normal: δn = [(z_tab − z_r) − (φ_r − φ_tab) l] cos γ
             let tilt = g.mul(dphi, l[i]);
@@ -885,10 +891,8 @@ impl ForceElement for WheelRail {
                     vec![normal[i], n0, a0, b0, c11, c22, c23, xi_x, xi_y, spin],
                 )
             } else {
-                g.call_site(
-                    creep_fn,
-                    vec![normal[i], a_curv[i], b_curv[i], xi_x, xi_y, spin],
-                )
+                let [a1, b1] = unit_axes[i];
+                g.call_site(creep_fn, vec![normal[i], a1, b1, xi_x, xi_y, spin])
             };
             let semi_a = g.call_output(call, 3);
             let semi_b = g.call_output(call, 4);

@@ -462,6 +462,20 @@ impl<D: DualNum<Primitive = f64> + Copy> HertzShape<D> {
         }
     }
 
+    /// Semi-axes (a along x, b) [m] of the ellipse under a normal force of 1 N: Hertz's
+    /// ellipse scales with N^(1/3) at a fixed shape (a = mα, b = nα with α ∝ N^(1/3),
+    /// Johnson 1985 eq. 4.36), so `a(N) = a₁ N^(1/3)`.
+    pub fn unit_semi_axes(&self, mat: &Material) -> (D, D) {
+        let alpha = ((self.curvature_sum * (4.0 * mat.contact_modulus())).recip() * 3.0).cbrt();
+        let major = self.m * alpha;
+        let minor = self.n * alpha;
+        if self.major_along_x {
+            (major, minor)
+        } else {
+            (minor, major)
+        }
+    }
+
     /// Hertz constant K_H of N = K_H δ^(3/2) [N/m^(3/2)], for contact from a penetration:
     /// K_H = 4E* / (3 r_δ^(3/2) (A+B)^(1/2)) (from δ = r_δ α² (A+B), Johnson 1985 eq. 4.37).
     pub fn hertz_constant(&self, mat: &Material) -> D {

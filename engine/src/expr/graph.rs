@@ -102,6 +102,15 @@ pub trait TableFn: Send + Sync + fmt::Debug {
     fn name(&self) -> &str;
     /// Evaluate the value, a derivative or the integral at `x`.
     fn eval(&self, x: f64, kind: TableKind) -> f64;
+    /// Evaluate several quantities at the same `x` (`out[k]` for `kinds[k]`). Tapes call this
+    /// when an expression needs more than one of them (a value and its slope, a rail's
+    /// position, velocity and acceleration): a table that locates its interval or evaluates
+    /// a spline once for all of them overrides it.
+    fn eval_kinds(&self, x: f64, kinds: &[TableKind], out: &mut [f64]) {
+        for (o, k) in out.iter_mut().zip(kinds) {
+            *o = self.eval(x, *k);
+        }
+    }
 }
 
 /// A vector function with known partial derivatives, evaluated by Rust code (contact laws

@@ -13,7 +13,10 @@ use super::graph::{
     eval_unary,
 };
 
-#[derive(Debug, Clone)]
+/// One tape instruction. The four arithmetic operators (most of every tape) and negation
+/// have their own variants, so evaluation dispatches once per instruction; the variants stay
+/// small (argument lists and table quantities live in side arrays) to keep the tape dense.
+#[derive(Debug, Clone, Copy)]
 enum Instr {
     Var {
         dst: u32,
@@ -21,6 +24,30 @@ enum Instr {
     },
     Time {
         dst: u32,
+    },
+    Add {
+        dst: u32,
+        a: u32,
+        b: u32,
+    },
+    Sub {
+        dst: u32,
+        a: u32,
+        b: u32,
+    },
+    Mul {
+        dst: u32,
+        a: u32,
+        b: u32,
+    },
+    Div {
+        dst: u32,
+        a: u32,
+        b: u32,
+    },
+    Neg {
+        dst: u32,
+        a: u32,
     },
     Unary {
         op: UnOp,
@@ -45,11 +72,21 @@ enum Instr {
         dst: u32,
         a: u32,
     },
-    /// Evaluate external function `func` on `args`, writing outputs at `dst..dst+n_out` and
-    /// (if `jac`) partials row-major after them.
+    /// Several quantities of one table at one argument, into `dst..dst+n`, for the kinds
+    /// `kinds[k..k+n]` of the tape (one interval search or spline evaluation for all).
+    TableGroup {
+        table: u32,
+        a: u32,
+        dst: u32,
+        k: u32,
+        n: u32,
+    },
+    /// Evaluate external function `func` on the slots `call_args[args..args+nargs]`,
+    /// writing outputs at `dst..dst+n_out` and (if `jac`) partials row-major after them.
     Call {
         func: u32,
-        args: Box<[u32]>,
+        args: u32,
+        nargs: u32,
         dst: u32,
         jac: bool,
     },
@@ -64,6 +101,10 @@ pub struct Tape {
     outputs: Vec<u32>,
     tables: Vec<Arc<dyn TableFn>>,
     funcs: Vec<Arc<dyn ExternalFn>>,
+    /// The quantities of the table groups.
+    kinds: Vec<TableKind>,
+    /// The argument slots of the external calls.
+    call_args: Vec<u32>,
     /// Scratch sizes for external calls.
     max_call_in: usize,
 }
@@ -83,6 +124,9 @@ impl Tape {
         let mut stack: Vec<NodeId> = outputs.to_vec();
         let mut call_needs_jac: std::collections::HashMap<CallId, bool> =
             std::collections::HashMap::new();
+        // the table quantities needed at each (table, argument): evaluated together
+        let mut table_uses: std::collections::HashMap<(u32, NodeId), Vec<usize>> =
+            std::collections::HashMap::new();
         while let Some(n) = stack.pop() {
             if needed[n.index()] {
                 continue;
@@ -90,7 +134,11 @@ impl Tape {
             needed[n.index()] = true;
             match graph.node(n) {
                 Node::Const(_) | Node::Var(_) | Node::Time => {}
-                Node::Unary(_, a) | Node::Table(_, _, a) => stack.push(*a),
+                Node::Unary(_, a) => stack.push(*a),
+                Node::Table(t, _, a) => {
+                    table_uses.entry((t.0, *a)).or_default().push(n.index());
+                    stack.push(*a);
+                }
                 Node::Binary(_, a, b) => {
                     stack.push(*a);
                     stack.push(*b);
@@ -110,6 +158,8 @@ impl Tape {
         let mut slot_of = vec![u32::MAX; graph.len()];
         let mut init = Vec::new();
         let mut instrs = Vec::new();
+        let mut kinds = Vec::new();
+        let mut call_args = Vec::new();
         let mut call_block: std::collections::HashMap<CallId, u32> =
             std::collections::HashMap::new();
         let mut tables: Vec<Arc<dyn TableFn>> = Vec::new();
@@ -121,12 +171,13 @@ impl Tape {
             init.push(v);
             u32::try_from(init.len() - 1).expect("tape slots fit u32")
         };
+        let index = |i: usize| u32::try_from(i).expect("tape index fits u32");
 
         for (i, is_needed) in needed.iter().enumerate() {
-            if !is_needed {
+            if !is_needed || slot_of[i] != u32::MAX {
                 continue;
             }
-            let id = NodeId(u32::try_from(i).expect("node index"));
+            let id = NodeId(index(i));
             let s = |n: &NodeId| slot_of[n.index()];
             let node = graph.node(id);
             let slot = match node {
@@ -144,13 +195,22 @@ impl Tape {
                 Node::Unary(op, a) => {
                     let a = s(a);
                     let dst = new_slot(&mut init, 0.0);
-                    instrs.push(Instr::Unary { op: *op, dst, a });
+                    instrs.push(match op {
+                        UnOp::Neg => Instr::Neg { dst, a },
+                        _ => Instr::Unary { op: *op, dst, a },
+                    });
                     dst
                 }
                 Node::Binary(op, a, b) => {
                     let (a, b) = (s(a), s(b));
                     let dst = new_slot(&mut init, 0.0);
-                    instrs.push(Instr::Binary { op: *op, dst, a, b });
+                    instrs.push(match op {
+                        BinOp::Add => Instr::Add { dst, a, b },
+                        BinOp::Sub => Instr::Sub { dst, a, b },
+                        BinOp::Mul => Instr::Mul { dst, a, b },
+                        BinOp::Div => Instr::Div { dst, a, b },
+                        _ => Instr::Binary { op: *op, dst, a, b },
+                    });
                     dst
                 }
                 Node::Select(c, a, b) => {
@@ -160,20 +220,41 @@ impl Tape {
                     dst
                 }
                 Node::Table(t, kind, a) => {
-                    let a = s(a);
-                    let key = t.0;
-                    let ti = *table_index.entry(key).or_insert_with(|| {
+                    let arg = s(a);
+                    let ti = *table_index.entry(t.0).or_insert_with(|| {
                         tables.push(Arc::clone(graph.table(*t)));
-                        u32::try_from(tables.len() - 1).expect("table index")
+                        index(tables.len() - 1)
                     });
-                    let dst = new_slot(&mut init, 0.0);
-                    instrs.push(Instr::Table {
-                        table: ti,
-                        kind: *kind,
-                        dst,
-                        a,
-                    });
-                    dst
+                    let uses = &table_uses[&(t.0, *a)];
+                    if uses.len() == 1 {
+                        let dst = new_slot(&mut init, 0.0);
+                        instrs.push(Instr::Table {
+                            table: ti,
+                            kind: *kind,
+                            dst,
+                            a: arg,
+                        });
+                        dst
+                    } else {
+                        // every quantity of this table at this argument, in one instruction
+                        let dst = index(init.len());
+                        let k = index(kinds.len());
+                        for &u in uses {
+                            let Node::Table(_, ku, _) = graph.node(NodeId(index(u))) else {
+                                unreachable!("table uses hold table nodes")
+                            };
+                            kinds.push(*ku);
+                            slot_of[u] = new_slot(&mut init, 0.0);
+                        }
+                        instrs.push(Instr::TableGroup {
+                            table: ti,
+                            a: arg,
+                            dst,
+                            k,
+                            n: index(uses.len()),
+                        });
+                        slot_of[i]
+                    }
                 }
                 Node::CallOut(c, out) | Node::CallDeriv(c, out, _) => {
                     let site = graph.call(*c);
@@ -185,16 +266,19 @@ impl Tape {
                     } else {
                         let jac = call_needs_jac[c];
                         let size = n_out + if jac { n_out * n_in } else { 0 };
-                        let dst = u32::try_from(init.len()).expect("slot index");
+                        let dst = index(init.len());
                         init.extend(std::iter::repeat_n(0.0, size));
                         let fi = *func_index.entry(site.func.0).or_insert_with(|| {
                             funcs.push(Arc::clone(f));
-                            u32::try_from(funcs.len() - 1).expect("function index")
+                            index(funcs.len() - 1)
                         });
                         max_call_in = max_call_in.max(n_in);
+                        let args = index(call_args.len());
+                        call_args.extend(site.args.iter().map(|a| slot_of[a.index()]));
                         instrs.push(Instr::Call {
                             func: fi,
-                            args: site.args.iter().map(|a| slot_of[a.index()]).collect(),
+                            args,
+                            nargs: index(site.args.len()),
                             dst,
                             jac,
                         });
@@ -203,7 +287,7 @@ impl Tape {
                     };
                     match node {
                         Node::CallDeriv(_, _, wrt) => {
-                            block + u32::try_from(n_out).expect("n_out") + out * n_in as u32 + wrt
+                            block + index(n_out) + out * index(n_in) + wrt
                         }
                         _ => block + out,
                     }
@@ -217,6 +301,8 @@ impl Tape {
             outputs: outputs.iter().map(|o| slot_of[o.index()]).collect(),
             tables,
             funcs,
+            kinds,
+            call_args,
             max_call_in,
         }
     }
@@ -254,25 +340,23 @@ impl Tape {
     pub fn run(&self, buf: &mut TapeBuffer, y: &[f64], t: f64) {
         let v = &mut buf.slots;
         for ins in &self.instrs {
-            match ins {
-                Instr::Var { dst, index } => v[*dst as usize] = y[*index as usize],
-                Instr::Time { dst } => v[*dst as usize] = t,
-                Instr::Unary { op, dst, a } => v[*dst as usize] = eval_unary(*op, v[*a as usize]),
+            match *ins {
+                Instr::Var { dst, index } => v[dst as usize] = y[index as usize],
+                Instr::Time { dst } => v[dst as usize] = t,
+                Instr::Add { dst, a, b } => v[dst as usize] = v[a as usize] + v[b as usize],
+                Instr::Sub { dst, a, b } => v[dst as usize] = v[a as usize] - v[b as usize],
+                Instr::Mul { dst, a, b } => v[dst as usize] = v[a as usize] * v[b as usize],
+                Instr::Div { dst, a, b } => v[dst as usize] = v[a as usize] / v[b as usize],
+                Instr::Neg { dst, a } => v[dst as usize] = -v[a as usize],
+                Instr::Unary { op, dst, a } => v[dst as usize] = eval_unary(op, v[a as usize]),
                 Instr::Binary { op, dst, a, b } => {
-                    let (x, z) = (v[*a as usize], v[*b as usize]);
-                    v[*dst as usize] = match op {
-                        BinOp::Add => x + z,
-                        BinOp::Sub => x - z,
-                        BinOp::Mul => x * z,
-                        BinOp::Div => x / z,
-                        _ => eval_binary(*op, x, z),
-                    };
+                    v[dst as usize] = eval_binary(op, v[a as usize], v[b as usize]);
                 }
                 Instr::Select { dst, c, a, b } => {
-                    v[*dst as usize] = if v[*c as usize] > 0.0 {
-                        v[*a as usize]
+                    v[dst as usize] = if v[c as usize] > 0.0 {
+                        v[a as usize]
                     } else {
-                        v[*b as usize]
+                        v[b as usize]
                     };
                 }
                 Instr::Table {
@@ -280,22 +364,39 @@ impl Tape {
                     kind,
                     dst,
                     a,
-                } => v[*dst as usize] = self.tables[*table as usize].eval(v[*a as usize], *kind),
+                } => v[dst as usize] = self.tables[table as usize].eval(v[a as usize], kind),
+                Instr::TableGroup {
+                    table,
+                    a,
+                    dst,
+                    k,
+                    n,
+                } => {
+                    let x = v[a as usize];
+                    let (d, n, k) = (dst as usize, n as usize, k as usize);
+                    self.tables[table as usize].eval_kinds(
+                        x,
+                        &self.kinds[k..k + n],
+                        &mut v[d..d + n],
+                    );
+                }
                 Instr::Call {
                     func,
                     args,
+                    nargs,
                     dst,
                     jac,
                 } => {
-                    let f = &self.funcs[*func as usize];
-                    let n_in = args.len();
+                    let f = &self.funcs[func as usize];
+                    let n_in = nargs as usize;
                     let n_out = f.n_out();
-                    for (k, a) in args.iter().enumerate() {
-                        buf.args[k] = v[*a as usize];
+                    let args = &self.call_args[args as usize..args as usize + n_in];
+                    for (x, a) in buf.args.iter_mut().zip(args) {
+                        *x = v[*a as usize];
                     }
-                    let d = *dst as usize;
+                    let d = dst as usize;
                     let (outs, rest) = v[d..].split_at_mut(n_out);
-                    let j = if *jac {
+                    let j = if jac {
                         Some(&mut rest[..n_out * n_in])
                     } else {
                         None

@@ -25,6 +25,18 @@ enum RailCoord {
     ZRight,
 }
 
+impl RailCoord {
+    /// (right rail, vertical) as [`RailIrregularities::eval_one`] takes them.
+    fn side_and_direction(self) -> (bool, bool) {
+        match self {
+            RailCoord::YLeft => (false, false),
+            RailCoord::ZLeft => (false, true),
+            RailCoord::YRight => (true, false),
+            RailCoord::ZRight => (true, true),
+        }
+    }
+}
+
 /// One rail coordinate as a function of the distance s.
 #[derive(Debug)]
 struct RailTable {
@@ -38,21 +50,27 @@ impl TableFn for RailTable {
         self.name
     }
     fn eval(&self, s: f64, kind: TableKind) -> f64 {
-        let (right, vertical) = match self.which {
-            RailCoord::YLeft => (false, false),
-            RailCoord::ZLeft => (false, true),
-            RailCoord::YRight => (true, false),
-            RailCoord::ZRight => (true, true),
-        };
+        let (right, vertical) = self.which.side_and_direction();
+        pick(self.rails.eval_one(s, right, vertical), kind)
+    }
+    fn eval_kinds(&self, s: f64, kinds: &[TableKind], out: &mut [f64]) {
+        // one spline evaluation gives the position and both derivatives
+        let (right, vertical) = self.which.side_and_direction();
         let p = self.rails.eval_one(s, right, vertical);
-        match kind {
-            TableKind::Value => p.value,
-            TableKind::D1 => p.d1,
-            TableKind::D2 => p.d2,
-            // Third derivatives are never needed: accelerations of prescribed inputs are
-            // second derivatives in time and do not depend on the state.
-            TableKind::D3 | TableKind::Integral => f64::NAN,
+        for (o, k) in out.iter_mut().zip(kinds) {
+            *o = pick(p, *k);
         }
+    }
+}
+
+fn pick(p: crate::interp::Sample, kind: TableKind) -> f64 {
+    match kind {
+        TableKind::Value => p.value,
+        TableKind::D1 => p.d1,
+        TableKind::D2 => p.d2,
+        // Third derivatives are never needed: accelerations of prescribed inputs are
+        // second derivatives in time and do not depend on the state.
+        TableKind::D3 | TableKind::Integral => f64::NAN,
     }
 }
 
