@@ -286,12 +286,18 @@ impl QuasiStaticNormalFn {
 
     /// δ0 by safeguarded Newton (the residual is increasing and convex where loaded).
     fn solve(q: f64, d: [f64; 2], k: [f64; 2], c: [f64; 2]) -> f64 {
-        let ck = c[0] * k[0] + c[1] * k[1];
-        // bracket: at lo both wheels are unloaded, at hi the load is reached by one wheel alone
+        let w = [c[0] * k[0], c[1] * k[1]];
+        let ck = w[0] + w[1];
+        // bracket: at lo both wheels are unloaded; the upper end, where one wheel alone
+        // carries the load, is only needed (and computed) if Newton leaves the bracket
         let mut lo = -d[0].max(d[1]);
-        let mut hi = -d[0].min(d[1]) + pow23(q / (c[0] * k[0]).min(c[1] * k[1]).max(1e-300));
-        let mut x = pow23(q / ck) - 0.5 * (d[0] + d[1]);
-        if !(x > lo && x < hi) {
+        let mut hi = f64::INFINITY;
+        let upper = || -d[0].min(d[1]) + pow23(q / w[0].min(w[1]).max(1e-300));
+        // the common approach of equal offsets at the stiffness-weighted mean offset: its
+        // residual is second order in the offsets' spread
+        let mut x = pow23(q / ck) - (w[0] * d[0] + w[1] * d[1]) / ck;
+        if !(x > lo) {
+            hi = upper();
             x = 0.5 * (lo + hi);
         }
         for _ in 0..100 {
@@ -308,6 +314,9 @@ impl QuasiStaticNormalFn {
             x = if newton > lo && newton < hi {
                 newton
             } else {
+                if hi == f64::INFINITY {
+                    hi = upper();
+                }
                 0.5 * (lo + hi)
             };
             if hi - lo <= 1e-16 * (1.0 + x.abs()) {
