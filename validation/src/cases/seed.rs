@@ -14,7 +14,10 @@
 //!   no numbers, only its two findings, which are checked: without creep forces
 //!   (`models/examples/wheelset_no_creep.yaml`) the motion is a sustained oscillation — nothing
 //!   dissipates energy, so each lateral peak equals the first (relative 1e-4, the integration
-//!   allowance at rtol 1e-9 over two periods) and the two half-periods are equal; with
+//!   allowance at rtol 1e-9 over two periods) and the two half-periods are equal. The troughs
+//!   are 0.2 % shallower than the peaks: the free yaw drifts by the spin's gyroscopic moment
+//!   (−Iyy Ω φ̇); with the spin inertia divided by 10⁶ the first trough mirrors the release
+//!   (relative 1e-4), which is checked too. With
 //!   Kalker's creep forces (`models/examples/wheelset.yaml`) the run ends in a derailment event
 //!   (wheel lift-off or Y/Q above Nadal's limit).
 //!
@@ -244,6 +247,47 @@ fn single_wheelset() -> Result<Outcome, Error> {
         )
         .with_note("sampled every 1 ms: the extrema are located to ±1 ms"),
     ];
+
+    // The troughs fall short of −5 mm by 0.2 %: the spinning wheelset's yaw is free (no creep
+    // forces hold it) and the roll rate drives it through the gyroscopic moment,
+    // Izz ψ̈ = −Iyy Ω φ̇, so released with ψ̇ = 0 at the 5 mm roll φ0 it drifts at
+    // Iyy Ω (φ0 − φ)/Izz on average. With the spin inertia made negligible the drift and the
+    // asymmetry vanish: the first trough mirrors the release.
+    let trough = minima[0].1;
+    let yaw_at_trough = (0..m.ndof())
+        .find(|&i| m.dofs[i].name == "ws.yaw")
+        .and_then(|iz| {
+            let k = s.times.iter().position(|t| *t == minima[0].0)?;
+            Some(s.states[k][iz])
+        })
+        .unwrap_or(f64::NAN);
+    let mut spec = engine::load::load_model(&crate::data::repo_path(
+        "models/examples/wheelset_no_creep.yaml",
+    ))?;
+    spec.set_parameter("Iwy", "84e-6")?;
+    let m_spinless = engine::compile::compile(&spec)?;
+    let s = sample(&m_spinless, &y0, &times, Method::Bdf, &settings)
+        .map_err(|f| numerical(format!("the run without spin inertia stopped: {f:?}")))?;
+    let y: Vec<f64> = s.states.iter().map(|x| x[iy]).collect();
+    let first_trough = extrema(&s.times, &y)
+        .into_iter()
+        .find(|e| e.1 < 0.0)
+        .ok_or_else(|| numerical("no trough of ws.y without spin inertia".into()))?;
+    checks.push(
+        Check::new(
+            "no creep, spin inertia ÷10⁶: first trough vs the 5 mm release, mirrored",
+            first_trough.1,
+            -y_start,
+            Tolerance::Relative(1e-4),
+            "m",
+        )
+        .with_note(format!(
+            "with the seed's Iyy = 84 kg m² the first trough is {:.5} mm: the free yaw \
+             drifts by the gyroscopic moment −Iyy Ω φ̇ ({:.2} mrad at the trough)",
+            trough * 1e3,
+            yaw_at_trough * 1e3
+        )),
+    );
 
     // with Kalker's creep forces: the run ends in a derailment event
     let m = load("models/examples/wheelset.yaml")?;
