@@ -95,6 +95,10 @@ enum Instr {
 /// A compiled list of output expressions.
 #[derive(Debug, Clone)]
 pub struct Tape {
+    /// Instructions whose values depend on time only (prescribed track inputs): skipped
+    /// when the tape runs again at the same time, as an implicit solver's Newton iterations
+    /// do.
+    time_instrs: Vec<Instr>,
     instrs: Vec<Instr>,
     /// Initial slot values (constants filled in).
     init: Vec<f64>,
@@ -114,6 +118,8 @@ pub struct Tape {
 pub struct TapeBuffer {
     slots: Vec<f64>,
     args: Vec<f64>,
+    /// The time the time-only slots hold (NaN: none yet).
+    time: f64,
 }
 
 impl Tape {
@@ -158,6 +164,7 @@ impl Tape {
         let mut slot_of = vec![u32::MAX; graph.len()];
         let mut init = Vec::new();
         let mut instrs = Vec::new();
+        let mut time_instrs = Vec::new();
         let mut kinds = Vec::new();
         let mut call_args = Vec::new();
         let mut call_block: std::collections::HashMap<CallId, u32> =
@@ -180,22 +187,29 @@ impl Tape {
             let id = NodeId(index(i));
             let s = |n: &NodeId| slot_of[n.index()];
             let node = graph.node(id);
+            // a node of time alone (its arguments, too) goes to the time-only prefix
+            let deps = graph.deps(id);
+            let target = if deps.vars.is_empty() && deps.time {
+                &mut time_instrs
+            } else {
+                &mut instrs
+            };
             let slot = match node {
                 Node::Const(b) => new_slot(&mut init, f64::from_bits(*b)),
                 Node::Var(index) => {
                     let dst = new_slot(&mut init, 0.0);
-                    instrs.push(Instr::Var { dst, index: *index });
+                    target.push(Instr::Var { dst, index: *index });
                     dst
                 }
                 Node::Time => {
                     let dst = new_slot(&mut init, 0.0);
-                    instrs.push(Instr::Time { dst });
+                    target.push(Instr::Time { dst });
                     dst
                 }
                 Node::Unary(op, a) => {
                     let a = s(a);
                     let dst = new_slot(&mut init, 0.0);
-                    instrs.push(match op {
+                    target.push(match op {
                         UnOp::Neg => Instr::Neg { dst, a },
                         _ => Instr::Unary { op: *op, dst, a },
                     });
@@ -204,7 +218,7 @@ impl Tape {
                 Node::Binary(op, a, b) => {
                     let (a, b) = (s(a), s(b));
                     let dst = new_slot(&mut init, 0.0);
-                    instrs.push(match op {
+                    target.push(match op {
                         BinOp::Add => Instr::Add { dst, a, b },
                         BinOp::Sub => Instr::Sub { dst, a, b },
                         BinOp::Mul => Instr::Mul { dst, a, b },
@@ -216,7 +230,7 @@ impl Tape {
                 Node::Select(c, a, b) => {
                     let (c, a, b) = (s(c), s(a), s(b));
                     let dst = new_slot(&mut init, 0.0);
-                    instrs.push(Instr::Select { dst, c, a, b });
+                    target.push(Instr::Select { dst, c, a, b });
                     dst
                 }
                 Node::Table(t, kind, a) => {
@@ -228,7 +242,7 @@ impl Tape {
                     let uses = &table_uses[&(t.0, *a)];
                     if uses.len() == 1 {
                         let dst = new_slot(&mut init, 0.0);
-                        instrs.push(Instr::Table {
+                        target.push(Instr::Table {
                             table: ti,
                             kind: *kind,
                             dst,
@@ -246,7 +260,7 @@ impl Tape {
                             kinds.push(*ku);
                             slot_of[u] = new_slot(&mut init, 0.0);
                         }
-                        instrs.push(Instr::TableGroup {
+                        target.push(Instr::TableGroup {
                             table: ti,
                             a: arg,
                             dst,
@@ -275,7 +289,7 @@ impl Tape {
                         max_call_in = max_call_in.max(n_in);
                         let args = index(call_args.len());
                         call_args.extend(site.args.iter().map(|a| slot_of[a.index()]));
-                        instrs.push(Instr::Call {
+                        target.push(Instr::Call {
                             func: fi,
                             args,
                             nargs: index(site.args.len()),
@@ -296,6 +310,7 @@ impl Tape {
             slot_of[i] = slot;
         }
         Self {
+            time_instrs,
             instrs,
             init,
             outputs: outputs.iter().map(|o| slot_of[o.index()]).collect(),
@@ -312,6 +327,7 @@ impl Tape {
         TapeBuffer {
             slots: self.init.clone(),
             args: vec![0.0; self.max_call_in],
+            time: f64::NAN,
         }
     }
 
@@ -321,11 +337,11 @@ impl Tape {
 
     /// Number of instructions (a measure of evaluation cost).
     pub fn len(&self) -> usize {
-        self.instrs.len()
+        self.time_instrs.len() + self.instrs.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.instrs.is_empty()
+        self.len() == 0
     }
 
     /// Evaluate all outputs at state `y` and time `t` into `out`.
@@ -338,8 +354,16 @@ impl Tape {
 
     /// Evaluate, then read outputs one by one with [`Tape::output`].
     pub fn run(&self, buf: &mut TapeBuffer, y: &[f64], t: f64) {
+        if t.to_bits() != buf.time.to_bits() {
+            Self::exec(&self.time_instrs, self, buf, y, t);
+            buf.time = t;
+        }
+        Self::exec(&self.instrs, self, buf, y, t);
+    }
+
+    fn exec(instrs: &[Instr], tape: &Tape, buf: &mut TapeBuffer, y: &[f64], t: f64) {
         let v = &mut buf.slots;
-        for ins in &self.instrs {
+        for ins in instrs {
             match *ins {
                 Instr::Var { dst, index } => v[dst as usize] = y[index as usize],
                 Instr::Time { dst } => v[dst as usize] = t,
@@ -364,7 +388,7 @@ impl Tape {
                     kind,
                     dst,
                     a,
-                } => v[dst as usize] = self.tables[table as usize].eval(v[a as usize], kind),
+                } => v[dst as usize] = tape.tables[table as usize].eval(v[a as usize], kind),
                 Instr::TableGroup {
                     table,
                     a,
@@ -374,9 +398,9 @@ impl Tape {
                 } => {
                     let x = v[a as usize];
                     let (d, n, k) = (dst as usize, n as usize, k as usize);
-                    self.tables[table as usize].eval_kinds(
+                    tape.tables[table as usize].eval_kinds(
                         x,
-                        &self.kinds[k..k + n],
+                        &tape.kinds[k..k + n],
                         &mut v[d..d + n],
                     );
                 }
@@ -387,10 +411,10 @@ impl Tape {
                     dst,
                     jac,
                 } => {
-                    let f = &self.funcs[func as usize];
+                    let f = &tape.funcs[func as usize];
                     let n_in = nargs as usize;
                     let n_out = f.n_out();
-                    let args = &self.call_args[args as usize..args as usize + n_in];
+                    let args = &tape.call_args[args as usize..args as usize + n_in];
                     for (x, a) in buf.args.iter_mut().zip(args) {
                         *x = v[*a as usize];
                     }
@@ -432,7 +456,14 @@ mod tests {
         let tape = Tape::new(&g, &outs);
         let mut buf = tape.buffer();
         let mut out = [0.0; 4];
-        for (yy, tt) in [([1.0, 9.0, 0.2], 0.5), ([-1.0, 0.0, -3.0], 2.0)] {
+        // the third point repeats the second's time (time-only slots reused), the fourth
+        // goes back to the first's
+        for (yy, tt) in [
+            ([1.0, 9.0, 0.2], 0.5),
+            ([-1.0, 0.0, -3.0], 2.0),
+            ([2.0, 1.0, 0.5], 2.0),
+            ([0.3, 1.0, -0.5], 0.5),
+        ] {
             tape.eval(&mut buf, &yy, tt, &mut out);
             for (o, n) in out.iter().zip(outs) {
                 assert_eq!(*o, g.eval(n, &yy, tt));
