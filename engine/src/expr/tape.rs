@@ -49,6 +49,26 @@ enum Instr {
         dst: u32,
         a: u32,
     },
+    /// `a·b + c`, `a·b − c` and `c − a·b`: a product used once, fused into the sum that uses
+    /// it (the same two roundings as the separate instructions, one dispatch fewer).
+    MulAdd {
+        dst: u32,
+        a: u32,
+        b: u32,
+        c: u32,
+    },
+    MulSub {
+        dst: u32,
+        a: u32,
+        b: u32,
+        c: u32,
+    },
+    SubMul {
+        dst: u32,
+        a: u32,
+        b: u32,
+        c: u32,
+    },
     Unary {
         op: UnOp,
         dst: u32,
@@ -309,11 +329,19 @@ impl Tape {
             };
             slot_of[i] = slot;
         }
+        let outputs: Vec<u32> = outputs.iter().map(|o| slot_of[o.index()]).collect();
+        fuse_products(
+            &mut time_instrs,
+            &mut instrs,
+            &call_args,
+            &outputs,
+            init.len(),
+        );
         Self {
             time_instrs,
             instrs,
             init,
-            outputs: outputs.iter().map(|o| slot_of[o.index()]).collect(),
+            outputs,
             tables,
             funcs,
             kinds,
@@ -372,6 +400,15 @@ impl Tape {
                 Instr::Mul { dst, a, b } => v[dst as usize] = v[a as usize] * v[b as usize],
                 Instr::Div { dst, a, b } => v[dst as usize] = v[a as usize] / v[b as usize],
                 Instr::Neg { dst, a } => v[dst as usize] = -v[a as usize],
+                Instr::MulAdd { dst, a, b, c } => {
+                    v[dst as usize] = v[a as usize] * v[b as usize] + v[c as usize];
+                }
+                Instr::MulSub { dst, a, b, c } => {
+                    v[dst as usize] = v[a as usize] * v[b as usize] - v[c as usize];
+                }
+                Instr::SubMul { dst, a, b, c } => {
+                    v[dst as usize] = v[c as usize] - v[a as usize] * v[b as usize];
+                }
                 Instr::Unary { op, dst, a } => v[dst as usize] = eval_unary(op, v[a as usize]),
                 Instr::Binary { op, dst, a, b } => {
                     v[dst as usize] = eval_binary(op, v[a as usize], v[b as usize]);
@@ -437,6 +474,125 @@ impl Tape {
     }
 }
 
+impl Instr {
+    /// The slots this instruction reads (call arguments are in the tape's side array).
+    fn reads(&self) -> ([u32; 3], usize) {
+        match *self {
+            Instr::Var { .. } | Instr::Time { .. } | Instr::Call { .. } => ([0; 3], 0),
+            Instr::Neg { a, .. }
+            | Instr::Unary { a, .. }
+            | Instr::Table { a, .. }
+            | Instr::TableGroup { a, .. } => ([a, 0, 0], 1),
+            Instr::Add { a, b, .. }
+            | Instr::Sub { a, b, .. }
+            | Instr::Mul { a, b, .. }
+            | Instr::Div { a, b, .. }
+            | Instr::Binary { a, b, .. } => ([a, b, 0], 2),
+            Instr::MulAdd { a, b, c, .. }
+            | Instr::MulSub { a, b, c, .. }
+            | Instr::SubMul { a, b, c, .. } => ([a, b, c], 3),
+            Instr::Select { c, a, b, .. } => ([c, a, b], 3),
+        }
+    }
+}
+
+/// Fuse every product whose only use is a sum or difference into that instruction.
+fn fuse_products(
+    time_instrs: &mut Vec<Instr>,
+    instrs: &mut Vec<Instr>,
+    call_args: &[u32],
+    outputs: &[u32],
+    nslots: usize,
+) {
+    let mut uses = vec![0u32; nslots];
+    for ins in time_instrs.iter().chain(instrs.iter()) {
+        let (r, n) = ins.reads();
+        for &x in &r[..n] {
+            uses[x as usize] += 1;
+        }
+    }
+    for &x in call_args.iter().chain(outputs) {
+        uses[x as usize] += 1;
+    }
+    // the single-use products, by the slot they write
+    let mut product: std::collections::HashMap<u32, (u32, u32)> = std::collections::HashMap::new();
+    for ins in time_instrs.iter().chain(instrs.iter()) {
+        if let Instr::Mul { dst, a, b } = *ins
+            && uses[dst as usize] == 1
+        {
+            product.insert(dst, (a, b));
+        }
+    }
+    let mut fused = std::collections::HashSet::new();
+    // a product in the time-only prefix may be fused into a sum after it, never the reverse
+    // (the prefix does not always run)
+    let time_products: std::collections::HashSet<u32> = time_instrs
+        .iter()
+        .filter_map(|i| match *i {
+            Instr::Mul { dst, .. } => Some(dst),
+            _ => None,
+        })
+        .collect();
+    for (list, in_prefix) in [(&mut *time_instrs, true), (&mut *instrs, false)] {
+        for ins in list.iter_mut() {
+            let usable = |x: u32, fused: &std::collections::HashSet<u32>| {
+                !fused.contains(&x) && (!in_prefix || time_products.contains(&x))
+            };
+            let new = match *ins {
+                Instr::Add { dst, a, b } => {
+                    if let Some(&(p, q)) = product.get(&a).filter(|_| usable(a, &fused)) {
+                        fused.insert(a);
+                        Some(Instr::MulAdd {
+                            dst,
+                            a: p,
+                            b: q,
+                            c: b,
+                        })
+                    } else if let Some(&(p, q)) = product.get(&b).filter(|_| usable(b, &fused)) {
+                        fused.insert(b);
+                        Some(Instr::MulAdd {
+                            dst,
+                            a: p,
+                            b: q,
+                            c: a,
+                        })
+                    } else {
+                        None
+                    }
+                }
+                Instr::Sub { dst, a, b } => {
+                    if let Some(&(p, q)) = product.get(&a).filter(|_| usable(a, &fused)) {
+                        fused.insert(a);
+                        Some(Instr::MulSub {
+                            dst,
+                            a: p,
+                            b: q,
+                            c: b,
+                        })
+                    } else if let Some(&(p, q)) = product.get(&b).filter(|_| usable(b, &fused)) {
+                        fused.insert(b);
+                        Some(Instr::SubMul {
+                            dst,
+                            a: p,
+                            b: q,
+                            c: a,
+                        })
+                    } else {
+                        None
+                    }
+                }
+                _ => None,
+            };
+            if let Some(n) = new {
+                *ins = n;
+            }
+        }
+    }
+    for list in [time_instrs, instrs] {
+        list.retain(|i| !matches!(*i, Instr::Mul { dst, .. } if fused.contains(&dst)));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -452,10 +608,19 @@ mod tests {
         let b = g.binary(BinOp::Max, a, y);
         let c = g.select(a, b, x);
         let k = g.constant(4.0);
-        let outs = [c, b, k, x];
+        // products used once, in sums and differences (fused), one of them of time alone
+        let xy = g.mul(x, y);
+        let fused_add = g.add(t, xy);
+        let ys = g.mul(y, s);
+        let fused_sub = g.sub(k, ys);
+        let st = g.mul(s, t);
+        let fused_time = g.sub(st, x);
+        let outs = [c, b, k, x, fused_add, fused_sub, fused_time];
         let tape = Tape::new(&g, &outs);
+        // x, y, t, sin, a, b, c and the three fused sums: the products x·y, y·s, s·t are gone
+        assert_eq!(tape.len(), 10);
         let mut buf = tape.buffer();
-        let mut out = [0.0; 4];
+        let mut out = [0.0; 7];
         // the third point repeats the second's time (time-only slots reused), the fourth
         // goes back to the first's
         for (yy, tt) in [
