@@ -89,10 +89,28 @@ fn bench_element(c: &mut Criterion) {
     let mut f = vec![0.0; m.nstates()];
     let mut j = vec![0.0; m.jac_pattern.nnz()];
     c.bench_function("wheelset_element rhs", |b| {
-        b.iter(|| m.eval_rhs(&mut data, black_box(0.1), black_box(&y), &mut f));
+        let mut k = 0u32;
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            m.eval_rhs(
+                &mut data,
+                black_box(0.1 + 1e-6 * f64::from(k & 1)),
+                black_box(&y),
+                &mut f,
+            )
+        });
     });
     c.bench_function("wheelset_element jacobian", |b| {
-        b.iter(|| m.eval_jacobian(&mut data, black_box(0.1), black_box(&y), &mut j));
+        let mut k = 0u32;
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            m.eval_jacobian(
+                &mut data,
+                black_box(0.1 + 1e-6 * f64::from(k & 1)),
+                black_box(&y),
+                &mut j,
+            )
+        });
     });
 }
 

@@ -21,10 +21,28 @@ fn bench_eval(c: &mut Criterion) {
     let mut f = vec![0.0; m.nstates()];
     let mut j = vec![0.0; m.jac_pattern.nnz()];
     c.bench_function("vertical_car rhs", |b| {
-        b.iter(|| m.eval_rhs(&mut data, black_box(0.1), black_box(&y), &mut f));
+        let mut k = 0u32;
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            m.eval_rhs(
+                &mut data,
+                black_box(0.1 + 1e-6 * f64::from(k & 1)),
+                black_box(&y),
+                &mut f,
+            )
+        });
     });
     c.bench_function("vertical_car jacobian", |b| {
-        b.iter(|| m.eval_jacobian(&mut data, black_box(0.1), black_box(&y), &mut j));
+        let mut k = 0u32;
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            m.eval_jacobian(
+                &mut data,
+                black_box(0.1 + 1e-6 * f64::from(k & 1)),
+                black_box(&y),
+                &mut j,
+            )
+        });
     });
     c.bench_function("vertical_car compile", |b| {
         b.iter(|| model(black_box("models/examples/vertical_car.yaml")));
@@ -44,7 +62,9 @@ fn bench_eval(c: &mut Criterion) {
 
 /// The Corail (27 DOF, eight wheel–rail contacts on S1002/54E1, track irregularities): the
 /// three evaluations an implicit step makes — right-hand side, Jacobian values and the event
-/// functions checked after every accepted step — at a state off the equilibrium.
+/// functions checked after every accepted step — at a state off the equilibrium, each at a new
+/// time (so the track inputs, which a run reuses between evaluations at one time, are
+/// computed every time: the worst case).
 fn bench_corail(c: &mut Criterion) {
     let m = model("models/corail.yaml");
     let eq = engine::simulate::static_equilibrium(&m).unwrap();
@@ -57,13 +77,39 @@ fn bench_corail(c: &mut Criterion) {
     let mut f = vec![0.0; m.nstates()];
     let mut j = vec![0.0; m.jac_pattern.nnz()];
     c.bench_function("corail rhs", |b| {
-        b.iter(|| m.eval_rhs(&mut data, black_box(1.0), black_box(&y), &mut f));
+        let mut k = 0u32;
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            m.eval_rhs(
+                &mut data,
+                black_box(1.0 + 1e-6 * f64::from(k & 1)),
+                black_box(&y),
+                &mut f,
+            )
+        });
     });
     c.bench_function("corail jacobian", |b| {
-        b.iter(|| m.eval_jacobian(&mut data, black_box(1.0), black_box(&y), &mut j));
+        let mut k = 0u32;
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            m.eval_jacobian(
+                &mut data,
+                black_box(1.0 + 1e-6 * f64::from(k & 1)),
+                black_box(&y),
+                &mut j,
+            )
+        });
     });
     c.bench_function("corail events", |b| {
-        b.iter(|| m.triggered_event(&mut data, black_box(1.0), black_box(&y)));
+        let mut k = 0u32;
+        b.iter(|| {
+            k = k.wrapping_add(1);
+            m.triggered_event(
+                &mut data,
+                black_box(1.0 + 1e-6 * f64::from(k & 1)),
+                black_box(&y),
+            )
+        });
     });
 }
 

@@ -382,11 +382,13 @@ impl Tape {
 
     /// Evaluate, then read outputs one by one with [`Tape::output`].
     pub fn run(&self, buf: &mut TapeBuffer, y: &[f64], t: f64) {
-        if t.to_bits() != buf.time.to_bits() {
+        if t.to_bits() != buf.time.to_bits() && !self.time_instrs.is_empty() {
             Self::exec(&self.time_instrs, self, buf, y, t);
             buf.time = t;
         }
-        Self::exec(&self.instrs, self, buf, y, t);
+        if !self.instrs.is_empty() {
+            Self::exec(&self.instrs, self, buf, y, t);
+        }
     }
 
     fn exec(instrs: &[Instr], tape: &Tape, buf: &mut TapeBuffer, y: &[f64], t: f64) {
