@@ -97,7 +97,7 @@ fn bench_element(c: &mut Criterion) {
                 black_box(0.1 + 1e-6 * f64::from(k & 1)),
                 black_box(&y),
                 &mut f,
-            )
+            );
         });
     });
     c.bench_function("wheelset_element jacobian", |b| {
@@ -109,7 +109,7 @@ fn bench_element(c: &mut Criterion) {
                 black_box(0.1 + 1e-6 * f64::from(k & 1)),
                 black_box(&y),
                 &mut j,
-            )
+            );
         });
     });
 }

@@ -29,7 +29,7 @@ fn bench_eval(c: &mut Criterion) {
                 black_box(0.1 + 1e-6 * f64::from(k & 1)),
                 black_box(&y),
                 &mut f,
-            )
+            );
         });
     });
     c.bench_function("vertical_car jacobian", |b| {
@@ -41,7 +41,7 @@ fn bench_eval(c: &mut Criterion) {
                 black_box(0.1 + 1e-6 * f64::from(k & 1)),
                 black_box(&y),
                 &mut j,
-            )
+            );
         });
     });
     c.bench_function("vertical_car compile", |b| {
@@ -85,7 +85,7 @@ fn bench_corail(c: &mut Criterion) {
                 black_box(1.0 + 1e-6 * f64::from(k & 1)),
                 black_box(&y),
                 &mut f,
-            )
+            );
         });
     });
     c.bench_function("corail jacobian", |b| {
@@ -97,7 +97,7 @@ fn bench_corail(c: &mut Criterion) {
                 black_box(1.0 + 1e-6 * f64::from(k & 1)),
                 black_box(&y),
                 &mut j,
-            )
+            );
         });
     });
     c.bench_function("corail events", |b| {
