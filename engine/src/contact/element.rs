@@ -209,22 +209,23 @@ fn gradient<const N: usize>(d: DualSVec64<N>) -> [f64; N] {
 }
 
 /// Hertz's contact shape from the relative curvatures: inputs [A, B], outputs
-/// [K_H, a₁, b₁] — the constant of N = K_H δ^{3/2} and the ellipse's semi-axes under 1 N
-/// (`a = a₁ N^{1/3}`), so that the shape (elliptic integrals of A/B) is computed once per
-/// contact and evaluation, for the normal load and for the creep forces.
+/// [K_H, m_x, m_y, c] — the constant of N = K_H δ^{3/2} and the ellipse factors
+/// `a = m_x (c N)^{1/3}`, `b = m_y (c N)^{1/3}` ([`super::hertz::HertzShape::ellipse_factors`]),
+/// so that the shape (elliptic integrals of A/B) is computed once per contact and evaluation,
+/// for the normal load and for the creep forces.
 #[derive(Debug)]
 struct HertzShapeFn {
     material: Material,
 }
 
 impl HertzShapeFn {
-    fn outputs<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, a: D, b: D) -> [D; 3] {
+    fn outputs<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, a: D, b: D) -> [D; 4] {
         match HertzTable::global().shape(a, b) {
             Ok(s) => {
-                let (a1, b1) = s.unit_semi_axes(&self.material);
-                [s.hertz_constant(&self.material), a1, b1]
+                let (mx, my, c) = s.ellipse_factors(&self.material);
+                [s.hertz_constant(&self.material), mx, my, c]
             }
-            Err(_) => [D::from(f64::NAN); 3],
+            Err(_) => [D::from(f64::NAN); 4],
         }
     }
 }
@@ -237,7 +238,7 @@ impl ExternalFn for HertzShapeFn {
         2
     }
     fn n_out(&self) -> usize {
-        3
+        4
     }
     fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
         match jac {
@@ -385,9 +386,9 @@ impl ExternalFn for QuasiStaticNormalFn {
     }
 }
 
-/// Creep forces and the contact ellipse: inputs [N, a₁, b₁, ξx, ξy, φ] (a₁, b₁ from
-/// [`HertzShapeFn`]), outputs [Fx, Fy, Mz, a, b] with Hertz's `a = a₁ N^{1/3}`,
-/// `b = b₁ N^{1/3}`. The creepages are multiplied by `creep_scale` before the law sees them
+/// Creep forces and the contact ellipse: inputs [N, m_x, m_y, c, ξx, ξy, φ] (the ellipse
+/// factors of [`HertzShapeFn`]), outputs [Fx, Fy, Mz, a, b] with Hertz's
+/// `a = m_x (c N)^{1/3}`, `b = m_y (c N)^{1/3}`. The creepages are multiplied by `creep_scale` before the law sees them
 /// (a factor on every creep coefficient of the linear and saturated-linear laws).
 #[derive(Debug)]
 struct CreepFn {
@@ -397,21 +398,21 @@ struct CreepFn {
 }
 
 impl CreepFn {
-    fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 6]) -> [D; 5] {
+    fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 7]) -> [D; 5] {
         if !(x[0].re() > 0.0) {
             // no load: no ellipse and no creep forces (Hertz's contact "none")
             return [D::zero(); 5];
         }
-        let scale = x[0].cbrt();
-        let (a, b) = (x[1] * scale, x[2] * scale);
+        let alpha = (x[0] * x[3]).cbrt();
+        let (a, b) = (x[1] * alpha, x[2] * alpha);
         let k = self.creep_scale;
         let f = self.mechanics.creep_forces(&CreepInput {
             normal_force: x[0],
             a,
             b,
-            xi_x: x[3] * k,
-            xi_y: x[4] * k,
-            phi: x[5] * k,
+            xi_x: x[4] * k,
+            xi_y: x[5] * k,
+            phi: x[6] * k,
             mu: D::from(self.friction),
         });
         [f.fx, f.fy, f.mz, a, b]
@@ -423,19 +424,19 @@ impl ExternalFn for CreepFn {
         "creep_forces"
     }
     fn n_in(&self) -> usize {
-        6
+        7
     }
     fn n_out(&self) -> usize {
         5
     }
     fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
-        let xs: [f64; 6] = std::array::from_fn(|i| x[i]);
+        let xs: [f64; 7] = std::array::from_fn(|i| x[i]);
         match jac {
             None => out.copy_from_slice(&self.forces(xs)),
             Some(j) => {
                 for (o, d) in self.forces(seeded(xs)).iter().enumerate() {
                     out[o] = d.re;
-                    j[o * 6..o * 6 + 6].copy_from_slice(&gradient(*d));
+                    j[o * 7..o * 7 + 7].copy_from_slice(&gradient(*d));
                 }
             }
         }
@@ -750,8 +751,8 @@ impl ForceElement for WheelRail {
         let mut yc = [zero; 2];
         let mut a_curv = [zero; 2];
         let mut b_curv = [zero; 2];
-        // Hertz's semi-axes under 1 N
-        let mut unit_axes = [[zero; 2]; 2];
+        // Hertz's ellipse factors m_x, m_y, c
+        let mut ellipse = [[zero; 3]; 2];
         let mut k = [zero; 2];
         let mut approach = [zero; 2];
         // N0, a0, b0, C11, C22, C23 per wheel when the mechanics are tabulated
@@ -787,7 +788,11 @@ impl ForceElement for WheelRail {
                 b_curv[i] = g.binary(BinOp::Max, b_raw, bmin);
                 let call = g.call_site(hertz_fn, vec![a_curv[i], b_curv[i]]);
                 k[i] = g.call_output(call, 0);
-                unit_axes[i] = [g.call_output(call, 1), g.call_output(call, 2)];
+                ellipse[i] = [
+                    g.call_output(call, 1),
+                    g.call_output(call, 2),
+                    g.call_output(call, 3),
+                ];
             }
             // approach along the normal: δn = [(z_tab − z_r) − (φ_r − φ_tab) l] cos γ
             let tilt = g.mul(dphi, l[i]);
@@ -900,8 +905,8 @@ impl ForceElement for WheelRail {
                     vec![normal[i], n0, a0, b0, c11, c22, c23, xi_x, xi_y, spin],
                 )
             } else {
-                let [a1, b1] = unit_axes[i];
-                g.call_site(creep_fn, vec![normal[i], a1, b1, xi_x, xi_y, spin])
+                let [mx, my, c] = ellipse[i];
+                g.call_site(creep_fn, vec![normal[i], mx, my, c, xi_x, xi_y, spin])
             };
             let semi_a = g.call_output(call, 3);
             let semi_b = g.call_output(call, 4);

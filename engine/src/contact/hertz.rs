@@ -462,17 +462,17 @@ impl<D: DualNum<Primitive = f64> + Copy> HertzShape<D> {
         }
     }
 
-    /// Semi-axes (a along x, b) [m] of the ellipse under a normal force of 1 N: Hertz's
-    /// ellipse scales with N^(1/3) at a fixed shape (a = mα, b = nα with α ∝ N^(1/3),
-    /// Johnson 1985 eq. 4.36), so `a(N) = a₁ N^(1/3)`.
-    pub fn unit_semi_axes(&self, mat: &Material) -> (D, D) {
-        let alpha = ((self.curvature_sum * (4.0 * mat.contact_modulus())).recip() * 3.0).cbrt();
-        let major = self.m * alpha;
-        let minor = self.n * alpha;
+    /// The ellipse as a function of the normal force N at this shape: `(m_x, m_y, c)` with
+    /// semi-axes `a = m_x (c N)^(1/3)` (along x) and `b = m_y (c N)^(1/3)`, i.e. the m, n of
+    /// [`HertzShape::contact`] in the rolling and lateral directions and c = 3/(4E*(A+B))
+    /// (Johnson 1985, eq. 4.36): what a caller needs to follow the load without recomputing
+    /// the shape.
+    pub fn ellipse_factors(&self, mat: &Material) -> (D, D, D) {
+        let c = (self.curvature_sum * (4.0 * mat.contact_modulus())).recip() * 3.0;
         if self.major_along_x {
-            (major, minor)
+            (self.m, self.n, c)
         } else {
-            (minor, major)
+            (self.n, self.m, c)
         }
     }
 
