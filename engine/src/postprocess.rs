@@ -141,6 +141,9 @@ pub fn run_preamble(model: &Model, end: RunEnd<'_>) -> String {
 /// Apply the model's analysis to the run written in `out_dir` (completed, or stopped early
 /// with its results kept); `None` when the model has no `analysis:` section. `extra_markdown`
 /// goes into the report after the run statistics (`engine run` puts the linear modes there).
+/// The file of a results directory holding the run's sections of `report.md`.
+pub const RUN_REPORT: &str = "report_run.md";
+
 pub fn post_process(
     model: &Model,
     end: RunEnd<'_>,
@@ -157,13 +160,14 @@ pub fn post_process(
     let json = serde_json::to_string_pretty(&cfg).expect("the configuration serialises");
     let cfg_path = out_dir.join("analysis.json");
     write_atomic(&cfg_path, json.as_bytes())?;
-    let mut files = vec![cfg_path];
+    // the run's part of the report (model, run statistics, modes) beside the results too, so
+    // that `engine analyze DIR` rewrites the analysis sections and keeps it
+    let preamble = run_preamble(model, end) + extra_markdown.unwrap_or("");
+    let preamble_path = out_dir.join(RUN_REPORT);
+    write_atomic(&preamble_path, preamble.as_bytes())?;
+    let mut files = vec![cfg_path, preamble_path];
     files.extend(report::write_outputs(
-        out_dir,
-        &channels,
-        &results,
-        &cfg,
-        &(run_preamble(model, end) + extra_markdown.unwrap_or("")),
+        out_dir, &channels, &results, &cfg, &preamble,
     )?);
     Ok(Some(PostProcessed {
         results,

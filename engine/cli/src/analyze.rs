@@ -73,7 +73,10 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Error> {
     let channels = Channels::read(&dir.join("channels.csv"))?;
     let res = analyze(&channels, &cfg)?;
     let out = args.out.as_deref().unwrap_or(dir);
-    let files = report::write_outputs(out, &channels, &res, &cfg, "# Post-processing report\n\n")?;
+    // the sections `engine run` wrote about the model and the run are kept
+    let preamble = std::fs::read_to_string(dir.join(engine::postprocess::RUN_REPORT))
+        .unwrap_or_else(|_| "# Post-processing report\n\n".to_string());
+    let files = report::write_outputs(out, &channels, &res, &cfg, &preamble)?;
     print_results(&res);
     println!("wrote {} files to {}", files.len(), out.display());
     Ok(())

@@ -325,4 +325,18 @@ fn run_report_has_the_linear_modes_of_the_corail() {
         csv.lines().skip(1).any(|l| l.contains("carbody.y")),
         "{csv}"
     );
+    // `engine analyze` on the results rewrites the analysis and keeps the run's sections
+    let o = engine(&["analyze", out.to_str().unwrap(), "--segment", "0.25"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let again = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for section in ["## Model", "## Run", "## Linear modes", "### PSD peaks"] {
+        assert!(
+            again.contains(section),
+            "{section} missing after analyze:\n{again}"
+        );
+    }
+    assert_ne!(
+        again, report,
+        "the analysis was redone with another segment length"
+    );
 }
