@@ -3,6 +3,8 @@
 //! evaluation (target ≤ 10 µs at a typical discretisation), issue 4 point 10; and the whole
 //! wheel–rail element of a wheelset model as the engine evaluates it.
 
+mod common;
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -89,28 +91,12 @@ fn bench_element(c: &mut Criterion) {
     let mut f = vec![0.0; m.nstates()];
     let mut j = vec![0.0; m.jac_pattern.nnz()];
     c.bench_function("wheelset_element rhs", |b| {
-        let mut k = 0u32;
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            m.eval_rhs(
-                &mut data,
-                black_box(0.1 + 1e-6 * f64::from(k & 1)),
-                black_box(&y),
-                &mut f,
-            );
-        });
+        let mut t = common::new_time_each_call(0.1);
+        b.iter(|| m.eval_rhs(&mut data, black_box(t()), black_box(&y), &mut f));
     });
     c.bench_function("wheelset_element jacobian", |b| {
-        let mut k = 0u32;
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            m.eval_jacobian(
-                &mut data,
-                black_box(0.1 + 1e-6 * f64::from(k & 1)),
-                black_box(&y),
-                &mut j,
-            );
-        });
+        let mut t = common::new_time_each_call(0.1);
+        b.iter(|| m.eval_jacobian(&mut data, black_box(t()), black_box(&y), &mut j));
     });
 }
 

@@ -1,6 +1,8 @@
 //! Evaluation cost of the assembled equations: right-hand side and Jacobian of the shipped
 //! vertical car (issue 2), and a whole 10 s BDF run of it.
 
+mod common;
+
 use std::hint::black_box;
 use std::path::Path;
 
@@ -21,28 +23,12 @@ fn bench_eval(c: &mut Criterion) {
     let mut f = vec![0.0; m.nstates()];
     let mut j = vec![0.0; m.jac_pattern.nnz()];
     c.bench_function("vertical_car rhs", |b| {
-        let mut k = 0u32;
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            m.eval_rhs(
-                &mut data,
-                black_box(0.1 + 1e-6 * f64::from(k & 1)),
-                black_box(&y),
-                &mut f,
-            );
-        });
+        let mut t = common::new_time_each_call(0.1);
+        b.iter(|| m.eval_rhs(&mut data, black_box(t()), black_box(&y), &mut f));
     });
     c.bench_function("vertical_car jacobian", |b| {
-        let mut k = 0u32;
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            m.eval_jacobian(
-                &mut data,
-                black_box(0.1 + 1e-6 * f64::from(k & 1)),
-                black_box(&y),
-                &mut j,
-            );
-        });
+        let mut t = common::new_time_each_call(0.1);
+        b.iter(|| m.eval_jacobian(&mut data, black_box(t()), black_box(&y), &mut j));
     });
     c.bench_function("vertical_car compile", |b| {
         b.iter(|| model(black_box("models/examples/vertical_car.yaml")));
@@ -77,39 +63,16 @@ fn bench_corail(c: &mut Criterion) {
     let mut f = vec![0.0; m.nstates()];
     let mut j = vec![0.0; m.jac_pattern.nnz()];
     c.bench_function("corail rhs", |b| {
-        let mut k = 0u32;
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            m.eval_rhs(
-                &mut data,
-                black_box(1.0 + 1e-6 * f64::from(k & 1)),
-                black_box(&y),
-                &mut f,
-            );
-        });
+        let mut t = common::new_time_each_call(1.0);
+        b.iter(|| m.eval_rhs(&mut data, black_box(t()), black_box(&y), &mut f));
     });
     c.bench_function("corail jacobian", |b| {
-        let mut k = 0u32;
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            m.eval_jacobian(
-                &mut data,
-                black_box(1.0 + 1e-6 * f64::from(k & 1)),
-                black_box(&y),
-                &mut j,
-            );
-        });
+        let mut t = common::new_time_each_call(1.0);
+        b.iter(|| m.eval_jacobian(&mut data, black_box(t()), black_box(&y), &mut j));
     });
     c.bench_function("corail events", |b| {
-        let mut k = 0u32;
-        b.iter(|| {
-            k = k.wrapping_add(1);
-            m.triggered_event(
-                &mut data,
-                black_box(1.0 + 1e-6 * f64::from(k & 1)),
-                black_box(&y),
-            )
-        });
+        let mut t = common::new_time_each_call(1.0);
+        b.iter(|| m.triggered_event(&mut data, black_box(t()), black_box(&y)));
     });
 }
 

@@ -537,52 +537,30 @@ fn fuse_products(
         .collect();
     for (list, in_prefix) in [(&mut *time_instrs, true), (&mut *instrs, false)] {
         for ins in list.iter_mut() {
-            let usable = |x: u32, fused: &std::collections::HashSet<u32>| {
-                !fused.contains(&x) && (!in_prefix || time_products.contains(&x))
+            // the product written to slot x, if it can be fused here (and is, from now on)
+            let mut take = |x: u32| -> Option<(u32, u32)> {
+                let pq = *product.get(&x)?;
+                if fused.contains(&x) || (in_prefix && !time_products.contains(&x)) {
+                    return None;
+                }
+                fused.insert(x);
+                Some(pq)
             };
             let new = match *ins {
-                Instr::Add { dst, a, b } => {
-                    if let Some(&(p, q)) = product.get(&a).filter(|_| usable(a, &fused)) {
-                        fused.insert(a);
-                        Some(Instr::MulAdd {
-                            dst,
-                            a: p,
-                            b: q,
-                            c: b,
-                        })
-                    } else if let Some(&(p, q)) = product.get(&b).filter(|_| usable(b, &fused)) {
-                        fused.insert(b);
-                        Some(Instr::MulAdd {
+                Instr::Add { dst, a, b } => take(a)
+                    .map(|(p, q)| (p, q, b))
+                    .or_else(|| take(b).map(|(p, q)| (p, q, a)))
+                    .map(|(a, b, c)| Instr::MulAdd { dst, a, b, c }),
+                Instr::Sub { dst, a, b } => take(a)
+                    .map(|(a, q)| Instr::MulSub { dst, a, b: q, c: b })
+                    .or_else(|| {
+                        take(b).map(|(p, q)| Instr::SubMul {
                             dst,
                             a: p,
                             b: q,
                             c: a,
                         })
-                    } else {
-                        None
-                    }
-                }
-                Instr::Sub { dst, a, b } => {
-                    if let Some(&(p, q)) = product.get(&a).filter(|_| usable(a, &fused)) {
-                        fused.insert(a);
-                        Some(Instr::MulSub {
-                            dst,
-                            a: p,
-                            b: q,
-                            c: b,
-                        })
-                    } else if let Some(&(p, q)) = product.get(&b).filter(|_| usable(b, &fused)) {
-                        fused.insert(b);
-                        Some(Instr::SubMul {
-                            dst,
-                            a: p,
-                            b: q,
-                            c: a,
-                        })
-                    } else {
-                        None
-                    }
-                }
+                    }),
                 _ => None,
             };
             if let Some(n) = new {
