@@ -525,47 +525,35 @@ fn fuse_products(
             product.insert(dst, (a, b));
         }
     }
+    // A sum in the time-only prefix reads only prefix slots, so it never takes a product from
+    // after the prefix; a sum after it may take one from the prefix (the prefix runs first).
     let mut fused = std::collections::HashSet::new();
-    // a product in the time-only prefix may be fused into a sum after it, never the reverse
-    // (the prefix does not always run)
-    let time_products: std::collections::HashSet<u32> = time_instrs
-        .iter()
-        .filter_map(|i| match *i {
-            Instr::Mul { dst, .. } => Some(dst),
+    for ins in time_instrs.iter_mut().chain(instrs.iter_mut()) {
+        // the single-use product written to slot x, taken (it has no other use)
+        let mut take = |x: u32| -> Option<(u32, u32)> {
+            let pq = product.remove(&x)?;
+            fused.insert(x);
+            Some(pq)
+        };
+        let new = match *ins {
+            Instr::Add { dst, a, b } => take(a)
+                .map(|(p, q)| (p, q, b))
+                .or_else(|| take(b).map(|(p, q)| (p, q, a)))
+                .map(|(a, b, c)| Instr::MulAdd { dst, a, b, c }),
+            Instr::Sub { dst, a, b } => take(a)
+                .map(|(a, q)| Instr::MulSub { dst, a, b: q, c: b })
+                .or_else(|| {
+                    take(b).map(|(p, q)| Instr::SubMul {
+                        dst,
+                        a: p,
+                        b: q,
+                        c: a,
+                    })
+                }),
             _ => None,
-        })
-        .collect();
-    for (list, in_prefix) in [(&mut *time_instrs, true), (&mut *instrs, false)] {
-        for ins in list.iter_mut() {
-            // the product written to slot x, if it can be fused here (and is, from now on)
-            let mut take = |x: u32| -> Option<(u32, u32)> {
-                let pq = *product.get(&x)?;
-                if fused.contains(&x) || (in_prefix && !time_products.contains(&x)) {
-                    return None;
-                }
-                fused.insert(x);
-                Some(pq)
-            };
-            let new = match *ins {
-                Instr::Add { dst, a, b } => take(a)
-                    .map(|(p, q)| (p, q, b))
-                    .or_else(|| take(b).map(|(p, q)| (p, q, a)))
-                    .map(|(a, b, c)| Instr::MulAdd { dst, a, b, c }),
-                Instr::Sub { dst, a, b } => take(a)
-                    .map(|(a, q)| Instr::MulSub { dst, a, b: q, c: b })
-                    .or_else(|| {
-                        take(b).map(|(p, q)| Instr::SubMul {
-                            dst,
-                            a: p,
-                            b: q,
-                            c: a,
-                        })
-                    }),
-                _ => None,
-            };
-            if let Some(n) = new {
-                *ins = n;
-            }
+        };
+        if let Some(n) = new {
+            *ins = n;
         }
     }
     for list in [time_instrs, instrs] {
