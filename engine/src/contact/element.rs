@@ -249,6 +249,10 @@ impl ExternalFn for HertzShapeFn {
                     out[o] = d.re;
                     j[2 * o..2 * o + 2].copy_from_slice(&gradient(*d));
                 }
+                if out[0].is_nan() {
+                    // curvatures outside Hertz theory: no partials either
+                    j.fill(f64::NAN);
+                }
             }
         }
     }
@@ -388,8 +392,9 @@ impl ExternalFn for QuasiStaticNormalFn {
 
 /// Creep forces and the contact ellipse: inputs [N, m_x, m_y, c, ξx, ξy, φ] (the ellipse
 /// factors of [`HertzShapeFn`]), outputs [Fx, Fy, Mz, a, b] with Hertz's
-/// `a = m_x (c N)^{1/3}`, `b = m_y (c N)^{1/3}`. The creepages are multiplied by `creep_scale` before the law sees them
-/// (a factor on every creep coefficient of the linear and saturated-linear laws).
+/// `a = m_x (c N)^{1/3}`, `b = m_y (c N)^{1/3}`. The creepages are multiplied by
+/// `creep_scale` before the law sees them (a factor on every creep coefficient of the linear
+/// and saturated-linear laws).
 #[derive(Debug)]
 struct CreepFn {
     mechanics: Arc<ContactMechanics>,
