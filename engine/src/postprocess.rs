@@ -138,12 +138,12 @@ pub fn run_preamble(model: &Model, end: RunEnd<'_>) -> String {
     md
 }
 
-/// Apply the model's analysis to the run written in `out_dir` (completed, or stopped early
-/// with its results kept); `None` when the model has no `analysis:` section. `extra_markdown`
-/// goes into the report after the run statistics (`engine run` puts the linear modes there).
 /// The file of a results directory holding the run's sections of `report.md`.
 pub const RUN_REPORT: &str = "report_run.md";
 
+/// Apply the model's analysis to the run written in `out_dir` (completed, or stopped early
+/// with its results kept); `None` when the model has no `analysis:` section. `extra_markdown`
+/// goes into the report after the run statistics (`engine run` puts the linear modes there).
 pub fn post_process(
     model: &Model,
     end: RunEnd<'_>,
