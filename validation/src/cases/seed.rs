@@ -17,9 +17,9 @@
 //!   allowance at rtol 1e-9 over two periods) and the two half-periods are equal. The troughs
 //!   are 0.2 % shallower than the peaks: the free yaw drifts by the spin's gyroscopic moment
 //!   (−Iyy Ω φ̇); with the spin inertia divided by 10⁶ the first trough mirrors the release
-//!   (relative 1e-4), which is checked too. With
-//!   Kalker's creep forces (`models/examples/wheelset.yaml`) the run ends in a derailment event
-//!   (wheel lift-off or Y/Q above Nadal's limit).
+//!   (relative 1e-4), which is checked too. With Kalker's creep forces
+//!   (`models/examples/wheelset.yaml`) the run ends in a derailment event (wheel lift-off or
+//!   Y/Q above Nadal's limit).
 //!
 //! - `seed.corail.psd_peaks` (slow): `models/corail.yaml` run over its 1750 m at 114 km/h and
 //!   post-processed by its own `analysis:` section; the strongest PSD peak of the wheelset
@@ -185,9 +185,7 @@ fn single_wheelset() -> Result<Outcome, Error> {
     use engine::simulate::{sample, start_state};
     use solvers::{FailureKind, Method, Settings};
     let numerical = |m: String| Error::Numerical(m);
-    let load = |rel: &str| -> Result<engine::model::Model, Error> {
-        engine::compile::compile(&engine::load::load_model(&crate::data::repo_path(rel))?)
-    };
+    let load_spec = |rel: &str| engine::load::load_model(&crate::data::repo_path(rel));
     let settings = Settings {
         rtol: 1e-9,
         atol: 1e-12,
@@ -196,7 +194,8 @@ fn single_wheelset() -> Result<Outcome, Error> {
     let times: Vec<f64> = (0..=6000).map(|k| f64::from(k) * 1e-3).collect();
 
     // without creep forces: a sustained oscillation
-    let m = load("models/examples/wheelset_no_creep.yaml")?;
+    let no_creep = load_spec("models/examples/wheelset_no_creep.yaml")?;
+    let m = engine::compile::compile(&no_creep)?;
     let (y0, _) = start_state(&m)?;
     let iy = (0..m.ndof())
         .find(|&i| m.dofs[i].name == "ws.y")
@@ -261,9 +260,7 @@ fn single_wheelset() -> Result<Outcome, Error> {
             Some(s.states[k][iz])
         })
         .unwrap_or(f64::NAN);
-    let mut spec = engine::load::load_model(&crate::data::repo_path(
-        "models/examples/wheelset_no_creep.yaml",
-    ))?;
+    let mut spec = no_creep;
     spec.set_parameter("Iwy", "84e-6")?;
     let m_spinless = engine::compile::compile(&spec)?;
     let s = sample(&m_spinless, &y0, &times, Method::Bdf, &settings)
@@ -290,7 +287,7 @@ fn single_wheelset() -> Result<Outcome, Error> {
     );
 
     // with Kalker's creep forces: the run ends in a derailment event
-    let m = load("models/examples/wheelset.yaml")?;
+    let m = engine::compile::compile(&load_spec("models/examples/wheelset.yaml")?)?;
     let (y0, _) = start_state(&m)?;
     let (stopped, note) = match sample(&m, &y0, &times, Method::Bdf, &settings) {
         Ok(_) => (0.0, "ran 6 s without an event".to_string()),
@@ -318,8 +315,8 @@ fn single_wheelset() -> Result<Outcome, Error> {
     );
     Ok(Outcome::from(checks).with_note(
         "the seed gives its figures without numbers; the amplitudes and periods are the \
-         engine's own (the no-creep peaks alternate 5.000 and −4.989 mm: the motion is not exactly \
-         symmetric about y = 0; not investigated)",
+         engine's own (the no-creep peaks alternate 5.000 and −4.989 mm: the gyroscopic yaw \
+         drift, see the check without spin inertia)",
     ))
 }
 
