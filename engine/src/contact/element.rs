@@ -2,9 +2,11 @@
 //!
 //! It wires contact geometry (a [`ContactTable`] over the wheelset's lateral displacement
 //! relative to the track) and contact mechanics (Hertz and a creep-force law) into the
-//! equations of motion, as graph nodes so that the Jacobian stays exact: table columns are
-//! interpolation nodes with derivatives, the Hertz constant, the quasi-static normal loads and
-//! the creep laws are external functions that report their partial derivatives (dual numbers).
+//! equations of motion. The graph holds the wheelset's motion relative to the track and the
+//! vertical load; one external function of those,
+//! [`WheelsetContactFn`](super::wheelset_contact::WheelsetContactFn), evaluates the contact of
+//! both wheels natively and reports its exact partial derivatives, so that the Jacobian stays
+//! exact.
 //!
 //! Per wheel `i` (s_i = +1 left, −1 right), with the wheelset's coordinates relative to the
 //! track (`y_r = y − y_a`, `z_r = z − z_v`, `φ_r = φ − φ_t`) and the table at `y_r`:
@@ -34,15 +36,11 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Const, SVector, U1};
-use num_dual::{Derivative, DualSVec64};
-
-use super::creep_force::{ContactMechanics, CreepInput};
-use super::hertz::{HertzTable, Material};
-use super::kalker::KalkerCoefficients;
+use super::creep_force::ContactMechanics;
+use super::hertz::Material;
 use super::table::ContactTable;
 use crate::diag::Error;
-use crate::expr::{ExternalFn, NodeId, TableFn, TableKind};
+use crate::expr::{NodeId, TableFn, TableKind};
 use crate::mechanics::elements::{
     Attachment, ElementChannel, ElementEvent, Emitted, ForceElement, fmt_num,
 };
@@ -117,7 +115,7 @@ impl ColumnTable {
         }
     }
 
-    fn segment(&self, y: f64) -> (usize, f64) {
+    pub(super) fn segment(&self, y: f64) -> (usize, f64) {
         let n = self.values.len();
         let u = (y - self.y0) / self.dy;
         // `as usize` truncates, which is the floor here (u ≥ 0 after the max; NaN gives 0):
@@ -146,7 +144,7 @@ impl TableFn for ColumnTable {
 impl ColumnTable {
     /// The quantity `kind` at `t` of segment `k` (as [`ColumnTable::segment`] gives them).
     #[inline]
-    fn eval_in(&self, k: usize, t: f64, kind: TableKind) -> f64 {
+    pub(super) fn eval_in(&self, k: usize, t: f64, kind: TableKind) -> f64 {
         let n = self.values.len();
         // linear extrapolation with the end slopes
         if !(0.0..=1.0).contains(&t) {
@@ -192,324 +190,6 @@ impl ColumnTable {
             }
             TableKind::D3 => (12.0 * p0 + 6.0 * m0 - 12.0 * p1 + 6.0 * m1) / (h * h * h),
             TableKind::Integral => f64::NAN,
-        }
-    }
-}
-
-/// Seed dual numbers with the unit directions of `x`.
-fn seeded<const N: usize>(x: [f64; N]) -> [DualSVec64<N>; N] {
-    std::array::from_fn(|i| {
-        DualSVec64::new(x[i], Derivative::derivative_generic(Const::<N>, U1, i))
-    })
-}
-
-fn gradient<const N: usize>(d: DualSVec64<N>) -> [f64; N] {
-    let v: SVector<f64, N> = d.eps.unwrap_generic(Const::<N>, U1);
-    v.into()
-}
-
-/// Hertz's contact shape from the relative curvatures: inputs [A, B], outputs
-/// [K_H, m_x, m_y, c] — the constant of N = K_H δ^{3/2} and the ellipse factors
-/// `a = m_x (c N)^{1/3}`, `b = m_y (c N)^{1/3}` ([`super::hertz::HertzShape::ellipse_factors`]),
-/// so that the shape (elliptic integrals of A/B) is computed once per contact and evaluation,
-/// for the normal load and for the creep forces.
-#[derive(Debug)]
-struct HertzShapeFn {
-    material: Material,
-}
-
-impl HertzShapeFn {
-    fn outputs<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, a: D, b: D) -> [D; 4] {
-        match HertzTable::global().shape(a, b) {
-            Ok(s) => {
-                let (mx, my, c) = s.ellipse_factors(&self.material);
-                [s.hertz_constant(&self.material), mx, my, c]
-            }
-            Err(_) => [D::from(f64::NAN); 4],
-        }
-    }
-}
-
-impl ExternalFn for HertzShapeFn {
-    fn name(&self) -> &'static str {
-        "hertz_shape"
-    }
-    fn n_in(&self) -> usize {
-        2
-    }
-    fn n_out(&self) -> usize {
-        4
-    }
-    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
-        match jac {
-            None => out.copy_from_slice(&self.outputs(x[0], x[1])),
-            Some(j) => {
-                let v = seeded([x[0], x[1]]);
-                for (o, d) in self.outputs(v[0], v[1]).iter().enumerate() {
-                    out[o] = d.re;
-                    j[2 * o..2 * o + 2].copy_from_slice(&gradient(*d));
-                }
-                if out[0].is_nan() {
-                    // curvatures outside Hertz theory: no partials either
-                    j.fill(f64::NAN);
-                }
-            }
-        }
-    }
-}
-
-/// u^{3/2} for u ≥ 0, as u √u: several times cheaper than `powf`, the same to an ulp.
-#[inline]
-fn pow15(u: f64) -> f64 {
-    u * u.sqrt()
-}
-
-/// u^{2/3} for u ≥ 0, as ∛u²: a cube root is several times cheaper than `powf`.
-#[inline]
-fn pow23(u: f64) -> f64 {
-    let c = u.cbrt();
-    c * c
-}
-
-/// Normal loads of a wheelset whose vertical is prescribed: inputs
-/// [Q, Δ_L, Δ_R, K_L, K_R, c_L, c_R], outputs [N_L, N_R], with N_i = K_i max(δ0 + Δ_i, 0)^{3/2}
-/// and the common approach δ0 solving Σ c_i N_i = Q (c_i = cos γ_i).
-#[derive(Debug)]
-struct QuasiStaticNormalFn;
-
-impl QuasiStaticNormalFn {
-    fn loads(q: f64, d: [f64; 2], k: [f64; 2], c: [f64; 2], d0: f64) -> (f64, f64) {
-        let mut f = -q;
-        let mut df = 0.0;
-        for i in 0..2 {
-            let u = (d0 + d[i]).max(0.0);
-            f += c[i] * k[i] * pow15(u);
-            df += c[i] * k[i] * 1.5 * u.sqrt();
-        }
-        (f, df)
-    }
-
-    /// δ0 by safeguarded Newton (the residual is increasing and convex where loaded).
-    fn solve(q: f64, d: [f64; 2], k: [f64; 2], c: [f64; 2]) -> f64 {
-        let w = [c[0] * k[0], c[1] * k[1]];
-        let ck = w[0] + w[1];
-        // bracket: at lo both wheels are unloaded; the upper end, where one wheel alone
-        // carries the load, is only needed (and computed) if Newton leaves the bracket
-        let mut lo = -d[0].max(d[1]);
-        let mut hi = f64::INFINITY;
-        let upper = || -d[0].min(d[1]) + pow23(q / w[0].min(w[1]).max(1e-300));
-        // the common approach of equal offsets at the stiffness-weighted mean offset: its
-        // residual is second order in the offsets' spread
-        let mut x = pow23(q / ck) - (w[0] * d[0] + w[1] * d[1]) / ck;
-        if !(x > lo) {
-            hi = upper();
-            x = 0.5 * (lo + hi);
-        }
-        for _ in 0..100 {
-            let (f, df) = Self::loads(q, d, k, c, x);
-            if f.abs() <= 1e-13 * q {
-                break;
-            }
-            if f > 0.0 {
-                hi = x;
-            } else {
-                lo = x;
-            }
-            let newton = if df > 0.0 { x - f / df } else { f64::NAN };
-            x = if newton > lo && newton < hi {
-                newton
-            } else {
-                if hi == f64::INFINITY {
-                    hi = upper();
-                }
-                0.5 * (lo + hi)
-            };
-            if hi - lo <= 1e-16 * (1.0 + x.abs()) {
-                break;
-            }
-        }
-        x
-    }
-}
-
-impl ExternalFn for QuasiStaticNormalFn {
-    fn name(&self) -> &'static str {
-        "quasi_static_normal_loads"
-    }
-    fn n_in(&self) -> usize {
-        7
-    }
-    fn n_out(&self) -> usize {
-        2
-    }
-    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
-        let q = x[0];
-        let d = [x[1], x[2]];
-        let k = [x[3], x[4]];
-        let c = [x[5], x[6]];
-        if !(q > 0.0) {
-            // no load to carry: the wheelset lifts off (an event stops the run)
-            out.fill(0.0);
-            if let Some(j) = jac {
-                j.fill(0.0);
-            }
-            return;
-        }
-        let d0 = Self::solve(q, d, k, c);
-        let u = [(d0 + d[0]).max(0.0), (d0 + d[1]).max(0.0)];
-        for i in 0..2 {
-            out[i] = k[i] * pow15(u[i]);
-        }
-        let Some(j) = jac else { return };
-        // implicit function theorem on f(δ0, x) = Σ c_i K_i u_i^{3/2} − Q = 0
-        let s = [1.5 * k[0] * u[0].sqrt(), 1.5 * k[1] * u[1].sqrt()]; // ∂N_i/∂δ0
-        let df_dd0 = c[0] * s[0] + c[1] * s[1];
-        // ∂f/∂x for x = [Q, Δ_L, Δ_R, K_L, K_R, c_L, c_R]
-        let df = [
-            -1.0,
-            c[0] * s[0],
-            c[1] * s[1],
-            c[0] * pow15(u[0]),
-            c[1] * pow15(u[1]),
-            out[0],
-            out[1],
-        ];
-        for i in 0..2 {
-            for m in 0..7 {
-                let dd0 = if df_dd0 > 0.0 { -df[m] / df_dd0 } else { 0.0 };
-                let mut v = s[i] * dd0;
-                if m == 1 + i {
-                    v += s[i];
-                }
-                if m == 3 + i {
-                    v += pow15(u[i]);
-                }
-                j[i * 7 + m] = v;
-            }
-        }
-    }
-}
-
-/// Creep forces and the contact ellipse: inputs [N, m_x, m_y, c, ξx, ξy, φ] (the ellipse
-/// factors of [`HertzShapeFn`]), outputs [Fx, Fy, Mz, a, b] with Hertz's
-/// `a = m_x (c N)^{1/3}`, `b = m_y (c N)^{1/3}`. The creepages are multiplied by
-/// `creep_scale` before the law sees them (a factor on every creep coefficient of the linear
-/// and saturated-linear laws).
-#[derive(Debug)]
-struct CreepFn {
-    mechanics: Arc<ContactMechanics>,
-    friction: f64,
-    creep_scale: f64,
-}
-
-impl CreepFn {
-    fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 7]) -> [D; 5] {
-        if !(x[0].re() > 0.0) {
-            // no load: no ellipse and no creep forces (Hertz's contact "none")
-            return [D::zero(); 5];
-        }
-        let alpha = (x[0] * x[3]).cbrt();
-        let (a, b) = (x[1] * alpha, x[2] * alpha);
-        let k = self.creep_scale;
-        let f = self.mechanics.creep_forces(&CreepInput {
-            normal_force: x[0],
-            a,
-            b,
-            xi_x: x[4] * k,
-            xi_y: x[5] * k,
-            phi: x[6] * k,
-            mu: D::from(self.friction),
-        });
-        [f.fx, f.fy, f.mz, a, b]
-    }
-}
-
-impl ExternalFn for CreepFn {
-    fn name(&self) -> &'static str {
-        "creep_forces"
-    }
-    fn n_in(&self) -> usize {
-        7
-    }
-    fn n_out(&self) -> usize {
-        5
-    }
-    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
-        let xs: [f64; 7] = std::array::from_fn(|i| x[i]);
-        match jac {
-            None => out.copy_from_slice(&self.forces(xs)),
-            Some(j) => {
-                for (o, d) in self.forces(seeded(xs)).iter().enumerate() {
-                    out[o] = d.re;
-                    j[o * 7..o * 7 + 7].copy_from_slice(&gradient(*d));
-                }
-            }
-        }
-    }
-}
-
-/// Creep forces with the contact mechanics of a precomputed table: inputs
-/// [N, N0, a0, b0, C11, C22, C23, ξx, ξy, φ], outputs [Fx, Fy, Mz, a, b]. The ellipse is the
-/// tabulated one scaled by Hertz's (N/N0)^{1/3} (a/b, hence C11…C23, do not change with the
-/// load); the creep law gets the tabulated coefficients. No spin moment: such a table has no
-/// C33 (DYTSI leaves the spin moment out, `WheelSetComponent::SHE`).
-#[derive(Debug)]
-struct TabulatedCreepFn {
-    mechanics: Arc<ContactMechanics>,
-    friction: f64,
-    creep_scale: f64,
-}
-
-impl TabulatedCreepFn {
-    fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 10]) -> [D; 5] {
-        let zero = D::zero();
-        if x[0].re() <= 0.0 || x[1].re() <= 0.0 {
-            return [zero; 5];
-        }
-        let ratio = (x[0] / x[1]).cbrt();
-        let (a, b) = (x[2] * ratio, x[3] * ratio);
-        let k = self.creep_scale;
-        let inp = CreepInput {
-            normal_force: x[0],
-            a,
-            b,
-            xi_x: x[7] * k,
-            xi_y: x[8] * k,
-            phi: x[9] * k,
-            mu: D::from(self.friction),
-        };
-        let c = KalkerCoefficients {
-            c11: x[4],
-            c22: x[5],
-            c23: x[6],
-            c33: zero,
-        };
-        let f = self.mechanics.creep_forces_with_coefficients(&inp, &c);
-        [f.fx, f.fy, zero, a, b]
-    }
-}
-
-impl ExternalFn for TabulatedCreepFn {
-    fn name(&self) -> &'static str {
-        "creep_forces_tabulated"
-    }
-    fn n_in(&self) -> usize {
-        10
-    }
-    fn n_out(&self) -> usize {
-        5
-    }
-    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
-        let xs: [f64; 10] = std::array::from_fn(|i| x[i]);
-        match jac {
-            None => out.copy_from_slice(&self.forces(xs)),
-            Some(j) => {
-                let r = self.forces(seeded(xs));
-                for (o, d) in r.iter().enumerate() {
-                    out[o] = d.re;
-                    j[o * 10..o * 10 + 10].copy_from_slice(&gradient(*d));
-                }
-            }
         }
     }
 }
@@ -597,10 +277,6 @@ impl TableColumns {
     }
 }
 
-/// The smallest relative lateral curvature B [1/m] passed to Hertz: near-conformal contact
-/// (B → 0) is outside Hertz theory; the contact is then treated as a very elongated ellipse.
-const B_MIN: f64 = 1e-3;
-
 /// A wheel–rail contact element.
 #[derive(Debug)]
 pub struct WheelRail {
@@ -683,7 +359,10 @@ impl ForceElement for WheelRail {
     }
 
     fn emit(&self, asm: &mut Assembly) -> Result<Emitted, Error> {
-        use crate::expr::{BinOp, UnOp};
+        use super::wheelset_contact::{
+            WHEEL_QUANTITIES, WheelsetContactFn, input, output, wheel_output,
+        };
+        use crate::expr::BinOp;
         if self.speed <= 0.0 {
             return Err(Error::input(
                 crate::diag::Location::None,
@@ -701,290 +380,67 @@ impl ForceElement for WheelRail {
         let track = asm.track().clone();
         let track = track.at(asm.g, self.x);
         let g = &mut *asm.g;
-        let v = self.speed;
-        let om = self.spin;
         let diff_t = |g: &mut crate::expr::Graph, n| {
             g.diff_time(n).map_err(|e| Error::Numerical(e.to_string()))
         };
 
-        // wheelset relative to the track
+        // the wheelset relative to the track, and the load the rails carry
         let y_r = g.sub(m.pos[1], track.alignment);
         let z_r = g.sub(m.pos[2], track.level);
         let phi_r = g.sub(m.pos[3], track.roll);
-        let psi = m.pos[5];
         let dya = diff_t(g, track.alignment)?;
         let dza = diff_t(g, track.level)?;
         let dpa = diff_t(g, track.roll)?;
-        let ydot = g.sub(m.vel[1], dya);
-        let zdot = g.sub(m.vel[2], dza);
-        let phidot = g.sub(m.vel[3], dpa);
-        let (xdot, thetadot, psidot) = (m.vel[0], m.vel[4], m.vel[5]);
-
-        // table lookups at the relative lateral displacement
-        let c = &self.columns;
-        let tab = |g: &mut crate::expr::Graph, t: &Arc<ColumnTable>, arg| {
-            let id = g.add_table(Arc::clone(t) as Arc<dyn TableFn>);
-            g.table_eval(id, TableKind::Value, arg)
-        };
-        let roll_tab = tab(g, &c.roll, y_r);
-        let z_tab = tab(g, &c.z, y_r);
-        let hertz_fn = g.add_func(Arc::new(HertzShapeFn {
-            material: self.material,
-        }));
-        let creep_fn = g.add_func(Arc::new(CreepFn {
-            mechanics: Arc::clone(&self.mechanics),
-            friction: self.friction,
-            creep_scale: self.creep_scale,
-        }));
-        let tab_creep_fn = self.columns.tabulated.as_ref().map(|_| {
-            g.add_func(Arc::new(TabulatedCreepFn {
-                mechanics: Arc::clone(&self.mechanics),
-                friction: self.friction,
-                creep_scale: self.creep_scale,
-            }))
-        });
-
-        let dphi = g.sub(phi_r, roll_tab);
-        let dz = g.sub(z_tab, z_r);
-        let zero = g.zero();
-        let side = ["left", "right"];
-        let mut r = [zero; 2];
-        let mut l = [zero; 2];
-        let mut cg = [zero; 2];
-        let mut sg = [zero; 2];
-        let mut gamma = [zero; 2];
-        let mut yc = [zero; 2];
-        let mut a_curv = [zero; 2];
-        let mut b_curv = [zero; 2];
-        // Hertz's ellipse factors m_x, m_y, c
-        let mut ellipse = [[zero; 3]; 2];
-        let mut k = [zero; 2];
-        let mut approach = [zero; 2];
-        // N0, a0, b0, C11, C22, C23 per wheel when the mechanics are tabulated
-        let mut tab_mech = [[zero; 6]; 2];
-        for i in 0..2 {
-            r[i] = tab(g, &c.radius[i], y_r);
-            gamma[i] = tab(g, &c.gamma[i], y_r);
-            yc[i] = tab(g, &c.y_contact[i], y_r);
-            l[i] = g.sub(yc[i], y_r);
-            cg[i] = g.unary(UnOp::Cos, gamma[i]);
-            sg[i] = g.unary(UnOp::Sin, gamma[i]);
-            if let Some(tm) = &c.tabulated {
-                // tabulated mechanics: K = N0/q0^{3/2} (Hertz through the tabulated state)
-                let n0 = tab(g, &tm.normal[i], y_r);
-                let q0 = tab(g, &tm.penetration[i], y_r);
-                let p = g.constant(1.5);
-                let q15 = g.binary(BinOp::Pow, q0, p);
-                k[i] = g.div(n0, q15);
-                tab_mech[i] = [
-                    n0,
-                    tab(g, &tm.semi_a[i], y_r),
-                    tab(g, &tm.semi_b[i], y_r),
-                    tab(g, &tm.c11[i], y_r),
-                    tab(g, &tm.c22[i], y_r),
-                    tab(g, &tm.c23[i], y_r),
-                ];
-            } else {
-                let kr = tab(g, &c.curvature_rolling[i], y_r);
-                let kl = tab(g, &c.curvature_lateral[i], y_r);
-                a_curv[i] = g.scale(0.5, kr);
-                let b_raw = g.scale(0.5, kl);
-                let bmin = g.constant(B_MIN);
-                b_curv[i] = g.binary(BinOp::Max, b_raw, bmin);
-                let call = g.call_site(hertz_fn, vec![a_curv[i], b_curv[i]]);
-                k[i] = g.call_output(call, 0);
-                ellipse[i] = [
-                    g.call_output(call, 1),
-                    g.call_output(call, 2),
-                    g.call_output(call, 3),
-                ];
-            }
-            // approach along the normal: δn = [(z_tab − z_r) − (φ_r − φ_tab) l] cos γ
-            let tilt = g.mul(dphi, l[i]);
-            let dv = g.sub(dz, tilt);
-            approach[i] = g.mul(dv, cg[i]);
-        }
-
-        // normal forces, and the quantity whose sign change means lift-off
-        let mut normal = [zero; 2];
-        let mut lift: Vec<(String, NodeId)> = Vec::new();
-        match self.normal {
-            NormalContact::Elastic => {
-                let p = g.constant(1.5);
-                for i in 0..2 {
-                    let u = g.binary(BinOp::Max, approach[i], zero);
-                    let u15 = g.binary(BinOp::Pow, u, p);
-                    normal[i] = g.mul(k[i], u15);
-                    lift.push((format!("{} wheel", side[i]), g.neg(approach[i])));
-                }
-            }
+        let mut x = [g.zero(); input::COUNT];
+        x[input::Y] = y_r;
+        x[input::Z] = z_r;
+        x[input::ROLL] = phi_r;
+        x[input::YAW] = m.pos[5];
+        x[input::Y_DOT] = g.sub(m.vel[1], dya);
+        x[input::Z_DOT] = g.sub(m.vel[2], dza);
+        x[input::ROLL_DOT] = g.sub(m.vel[3], dpa);
+        x[input::X_DOT] = m.vel[0];
+        x[input::PITCH_DOT] = m.vel[4];
+        x[input::YAW_DOT] = m.vel[5];
+        // Σ N_i cos γ_i = m a_z − F_z(other forces)
+        let load = match self.normal {
+            NormalContact::Elastic => None,
             NormalContact::Track { z_acc } => {
-                // Σ N_i cos γ_i = m a_z − F_z(other forces)
                 let ma = g.scale(self.wheelset_mass, z_acc);
                 let q = g.sub(ma, fz_other);
-                // relative approaches Δ_i = −(φ_r − φ_tab) l_i cos γ_i around a common one
-                let mut d = [zero; 2];
-                for i in 0..2 {
-                    let t = g.mul(dphi, l[i]);
-                    let tc = g.mul(t, cg[i]);
-                    d[i] = g.neg(tc);
-                }
-                let f = g.add_func(Arc::new(QuasiStaticNormalFn));
-                let call = g.call_site(f, vec![q, d[0], d[1], k[0], k[1], cg[0], cg[1]]);
-                normal = [g.call_output(call, 0), g.call_output(call, 1)];
-                lift.push(("wheelset".to_string(), g.neg(q)));
-                // a wheel is off the rail when its load vanishes
-                let one = g.one();
-                for i in 0..2 {
-                    lift.push((format!("{} wheel", side[i]), g.sub(one, normal[i])));
-                }
+                x[input::LOAD] = q;
+                Some(q)
             }
-        }
+        };
+        let contact = g.add_func(Arc::new(WheelsetContactFn {
+            columns: self.columns.clone(),
+            mechanics: Arc::clone(&self.mechanics),
+            material: self.material,
+            friction: self.friction,
+            creep_scale: self.creep_scale,
+            elastic: matches!(self.normal, NormalContact::Elastic),
+            creep_forces: self.creep_forces,
+            normal_damping: self.normal_damping,
+            speed: self.speed,
+            spin: self.spin,
+        }));
+        let call = g.call_site(contact, x.to_vec());
+        let out = |g: &mut crate::expr::Graph, k: usize| g.call_output(call, k);
 
-        // normal damping on the rate of approach (total time derivative of the approach)
-        if self.normal_damping > 0.0 {
-            for i in 0..2 {
-                let rate = g
-                    .total_time_derivative(approach[i], self.ndof)
-                    .map_err(|e| Error::Numerical(e.to_string()))?;
-                let fd = g.scale(self.normal_damping, rate);
-                let n = g.add(normal[i], fd);
-                normal[i] = g.binary(BinOp::Max, n, zero);
-            }
-        }
-
-        // creepages, creep forces and the forces on the wheelset
-        let inv_v = 1.0 / v;
+        let side = ["left", "right"];
         let mut channels: Vec<ElementChannel> = Vec::new();
-        let mut forces: Vec<([NodeId; 3], [NodeId; 3], [NodeId; 3])> = Vec::new(); // (F, arm, M)
-        let mut y_lat = [zero; 2];
         let mut events: Vec<ElementEvent> = Vec::new();
-        let omega_x = {
-            let t = g.scale(om, psi);
-            g.sub(phidot, t)
-        };
-        let spin_axis = g.constant(om);
-        let omega_y = g.add(spin_axis, thetadot);
-        let omega_z = {
-            let t = g.scale(om, phi_r);
-            g.add(psidot, t)
-        };
-        for i in 0..2 {
-            let si = if i == 0 { 1.0 } else { -1.0 };
-            // material velocity of the wheel at the contact
-            let wr = g.mul(omega_y, r[i]);
-            let pl = g.mul(psidot, l[i]);
-            let vx = {
-                let a = g.constant(v);
-                let b = g.add(a, xdot);
-                let c1 = g.sub(b, wr);
-                g.sub(c1, pl)
-            };
-            let vy = {
-                let a = g.mul(omega_x, r[i]);
-                g.add(ydot, a)
-            };
-            let vz = {
-                let a = g.mul(phidot, l[i]);
-                g.add(zdot, a)
-            };
-            let xi_x = g.scale(inv_v, vx);
-            let xi_y = {
-                let a = g.mul(vy, cg[i]);
-                let b = g.mul(vz, sg[i]);
-                let b = g.scale(si, b);
-                let s = g.add(a, b);
-                g.scale(inv_v, s)
-            };
-            let spin = {
-                let a = g.mul(omega_y, sg[i]);
-                let a = g.scale(-si, a);
-                let b = g.mul(omega_z, cg[i]);
-                let s = g.add(a, b);
-                g.scale(inv_v, s)
-            };
-            let call = if let Some(f) = tab_creep_fn {
-                let [n0, a0, b0, c11, c22, c23] = tab_mech[i];
-                g.call_site(
-                    f,
-                    vec![normal[i], n0, a0, b0, c11, c22, c23, xi_x, xi_y, spin],
-                )
-            } else {
-                let [mx, my, c] = ellipse[i];
-                g.call_site(creep_fn, vec![normal[i], mx, my, c, xi_x, xi_y, spin])
-            };
-            let semi_a = g.call_output(call, 3);
-            let semi_b = g.call_output(call, 4);
-            let (fx, fy, mz) = if self.creep_forces {
-                (
-                    g.call_output(call, 0),
-                    g.call_output(call, 1),
-                    g.call_output(call, 2),
-                )
-            } else {
-                (zero, zero, zero)
-            };
-            // force of the rail on the wheel in the track frame: Fx x̂ + Fy t + N n
-            let fy_t = {
-                let a = g.mul(fy, cg[i]);
-                let b = g.mul(normal[i], sg[i]);
-                let b = g.scale(si, b);
-                g.sub(a, b)
-            };
-            let fz_t = {
-                let a = g.mul(fy, sg[i]);
-                let a = g.scale(si, a);
-                let b = g.mul(normal[i], cg[i]);
-                g.add(a, b)
-            };
-            // spin moment about the normal n = (0, −s sin γ, cos γ)
-            let my = {
-                let a = g.mul(mz, sg[i]);
-                g.scale(-si, a)
-            };
-            let mzz = g.mul(mz, cg[i]);
-            // contact point from the wheelset centre: (0, l, −(r − φ_r l))
-            let arm_z = {
-                let pl = g.mul(phi_r, l[i]);
-                let a = g.sub(r[i], pl);
-                g.neg(a)
-            };
-            forces.push(([fx, fy_t, fz_t], [zero, l[i], arm_z], [zero, my, mzz]));
-            y_lat[i] = fy_t;
-            // Y: lateral force of the wheel on the rail, positive outward (away from the track
-            // centre); Q: vertical force of the wheel on the rail
-            let y_force = {
-                let a = g.neg(fy_t);
-                g.scale(si, a)
-            };
-            let q_force = fz_t;
-            let yq = {
-                let small = g_small(g);
-                let safe = g.binary(BinOp::Max, q_force, small);
-                g.div(y_force, safe)
-            };
-            let name = side[i];
-            for (ch, unit, node) in [
-                ("N", "N", normal[i]),
-                ("Fx", "N", fx),
-                ("Fy", "N", fy),
-                ("Mz", "N m", mz),
-                ("xi_x", "-", xi_x),
-                ("xi_y", "-", xi_y),
-                ("spin", "1/m", spin),
-                ("Y", "N", y_force),
-                ("Q", "N", q_force),
-                ("YQ", "-", yq),
-                ("radius", "m", r[i]),
-                ("gamma", "rad", gamma[i]),
-                ("contact_y", "m", yc[i]),
-                ("a", "m", semi_a),
-                ("b", "m", semi_b),
-                ("approach", "m", approach[i]),
-            ] {
-                channels.push(ElementChannel::named(format!("{name}.{ch}"), unit, node));
+        let mut lift: Vec<(String, NodeId)> = Vec::new();
+        if let Some(q) = load {
+            lift.push(("wheelset".to_string(), g.neg(q)));
+        }
+        for (i, name) in side.iter().enumerate() {
+            for (k, (ch, unit)) in WHEEL_QUANTITIES.iter().enumerate() {
+                let node = out(g, output::WHEEL + i * WHEEL_QUANTITIES.len() + k);
+                channels.push(ElementChannel::named(format!("{name}.{ch}"), *unit, node));
             }
             if let Some(lim) = self.yq_limit {
+                let yq = out(g, wheel_output(i, "YQ"));
                 let over = g.constant(lim);
                 let value = g.sub(yq, over);
                 events.push(ElementEvent {
@@ -992,9 +448,21 @@ impl ForceElement for WheelRail {
                     value,
                 });
             }
+            // a wheel is off the rail when its approach (elastic) or its load (track) vanishes
+            let off = match self.normal {
+                NormalContact::Elastic => {
+                    let a = out(g, wheel_output(i, "approach"));
+                    g.neg(a)
+                }
+                NormalContact::Track { .. } => {
+                    let n = out(g, wheel_output(i, "N"));
+                    let one = g.one();
+                    g.sub(one, n)
+                }
+            };
+            lift.push((format!("{name} wheel"), off));
         }
-        let sum = g.add(y_lat[0], y_lat[1]);
-        let sum_y = g.neg(sum);
+        let sum_y = out(g, output::SUM_Y);
         channels.push(ElementChannel::named("sum_Y", "N", sum_y));
         channels.push(ElementChannel::named("y_rel", "m", y_r));
         channels.push(ElementChannel::named("roll_rel", "rad", phi_r));
@@ -1007,7 +475,7 @@ impl ForceElement for WheelRail {
             }
         }
         // leaving the table's range (the wheel climbs beyond what the table describes)
-        let (lo, hi) = c.y_range;
+        let (lo, hi) = self.columns.y_range;
         let above = {
             let h = g.constant(hi);
             g.sub(y_r, h)
@@ -1026,59 +494,35 @@ impl ForceElement for WheelRail {
             value: out_of_range,
         });
 
-        // power delivered to the wheelset by the contact: F·(u̇ + ω×arm) + M·ω
-        let mut power_terms = Vec::new();
-        let w = [m.vel[3], m.vel[4], m.vel[5]];
-        let u = [m.vel[0], m.vel[1], m.vel[2]];
-        for (f, arm, mm) in &forces {
-            // ω × arm
-            let wxa = [
-                {
-                    let a = g.mul(w[1], arm[2]);
-                    let b = g.mul(w[2], arm[1]);
-                    g.sub(a, b)
-                },
-                {
-                    let a = g.mul(w[2], arm[0]);
-                    let b = g.mul(w[0], arm[2]);
-                    g.sub(a, b)
-                },
-                {
-                    let a = g.mul(w[0], arm[1]);
-                    let b = g.mul(w[1], arm[0]);
-                    g.sub(a, b)
-                },
-            ];
-            for j in 0..3 {
-                let vel = g.add(u[j], wxa[j]);
-                power_terms.push(g.mul(f[j], vel));
-                power_terms.push(g.mul(mm[j], w[j]));
-            }
-        }
+        // the generalised forces on the wheelset, and the power they deliver to it
+        let generalised: Vec<NodeId> = (0..6).map(|k| out(g, output::GENERALISED + k)).collect();
+        let power_terms: Vec<NodeId> = (0..6).map(|k| g.mul(generalised[k], m.vel[k])).collect();
         let delivered = g.sum(&power_terms);
         let absorbed_power = g.neg(delivered);
-
-        for (f, arm, mm) in forces {
-            asm.apply_force_at(BodyRef::Body(ws), arm, f);
-            asm.apply_torque(BodyRef::Body(ws), mm);
+        for (k, f) in generalised.into_iter().enumerate() {
+            asm.apply_generalized(ws, k, f);
         }
-        let potential = asm.g.zero();
+
+        let g = &mut *asm.g;
+        let potential = g.zero();
         // the wheelset rests on its contact geometry: roll φ_t + φ_tab(y_r), and for elastic
         // contact the height z_v + z_tab(y_r)
-        let mut guesses = vec![(ws, Coord::Roll.index(), asm.g.add(track.roll, roll_tab))];
+        let roll_tab = g.call_output(call, output::ROLL_TABLE);
+        let mut guesses = vec![(ws, Coord::Roll.index(), g.add(track.roll, roll_tab))];
         if matches!(self.normal, NormalContact::Elastic) {
             // Not at the touching height itself: Hertz's N = K δ^{3/2} has zero stiffness at
             // δ = 0, which leaves Newton without a direction. Start from the approach that
             // carries the wheelset's vertical load Q = −F_z(other forces) on both wheels,
             // δ = (Q / (K_L + K_R))^{2/3}.
-            let g = &mut *asm.g;
             let q = g.neg(fz_other);
             let zero = g.zero();
             let q = g.binary(BinOp::Max, q, zero);
+            let k = [0, 1].map(|i| g.call_output(call, output::HERTZ_CONSTANT + i));
             let ksum = g.add(k[0], k[1]);
             let ratio = g.div(q, ksum);
             let p = g.constant(2.0 / 3.0);
             let delta = g.binary(BinOp::Pow, ratio, p);
+            let z_tab = g.call_output(call, output::Z_TABLE);
             let touch = g.add(track.level, z_tab);
             let z = g.sub(touch, delta);
             guesses.push((ws, Coord::Z.index(), z));
@@ -1093,48 +537,9 @@ impl ForceElement for WheelRail {
     }
 }
 
-/// A small positive load [N] below which Y/Q is not meaningful (its denominator is clamped).
-fn g_small(g: &mut crate::expr::Graph) -> NodeId {
-    g.constant(1.0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn quasi_static_loads_balance_the_vertical_load_and_have_exact_derivatives() {
-        let f = QuasiStaticNormalFn;
-        let x = [110e3, 2e-5, -3e-5, 9e10, 8e10, 0.999, 0.998];
-        let mut out = [0.0; 2];
-        let mut jac = [0.0; 14];
-        f.eval(&x, &mut out, Some(&mut jac));
-        let total = x[5] * out[0] + x[6] * out[1];
-        assert!((total - x[0]).abs() < 1e-9 * x[0], "{total}");
-        assert!(
-            out[0] > out[1],
-            "the left wheel (larger approach offset, stiffer) carries more"
-        );
-        for m in 0..7 {
-            let h = 1e-6 * x[m].abs().max(1e-9);
-            let mut xp = x;
-            let mut xm = x;
-            xp[m] += h;
-            xm[m] -= h;
-            let mut op = [0.0; 2];
-            let mut om = [0.0; 2];
-            f.eval(&xp, &mut op, None);
-            f.eval(&xm, &mut om, None);
-            for i in 0..2 {
-                let fd = (op[i] - om[i]) / (2.0 * h);
-                let exact = jac[i * 7 + m];
-                assert!(
-                    (fd - exact).abs() <= 1e-5 * fd.abs().max(exact.abs()).max(1e-3),
-                    "∂N{i}/∂x{m}: {exact} vs {fd}"
-                );
-            }
-        }
-    }
 
     #[test]
     fn column_tables_interpolate_monotonically_with_exact_derivatives() {

@@ -34,3 +34,4 @@ pub mod kalker;
 pub mod profile;
 pub mod profile_io;
 pub mod table;
+pub mod wheelset_contact;

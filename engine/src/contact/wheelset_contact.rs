@@ -1,0 +1,1039 @@
+//! The contact of one wheelset with its two rails as one compiled function of the wheelset's
+//! motion relative to the track: [`WheelsetContactFn`].
+//!
+//! The wheel–rail element ([`super::element`]) builds the kinematics relative to the track
+//! and the vertical load in the expression graph, and gets from this function the
+//! generalised contact forces on the wheelset and every contact quantity it reports. The
+//! function evaluates natively what would otherwise be some 300 interpreted graph
+//! instructions per wheelset, and supplies its Jacobian block exactly: forward-mode dual
+//! numbers over its 11 inputs for the arithmetic, with the costly parts — Hertz's elliptic
+//! integrals, the quasi-static loads' Newton solve, the creep law — evaluated on their own
+//! few inputs and chained in ([`KernelScalar::lift`]).
+//!
+//! The formulation is the element's (see its module documentation and NOTATION.md,
+//! "Wheel–rail contact element").
+
+use std::sync::Arc;
+
+use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
+
+use nalgebra::{Const, SVector, U1};
+use num_dual::{Derivative, DualSVec64};
+
+use super::creep_force::{ContactMechanics, CreepInput};
+use super::element::{ColumnTable, TableColumns};
+use super::hertz::{HertzTable, Material};
+use super::kalker::KalkerCoefficients;
+use crate::expr::{ExternalFn, TableKind};
+
+/// Seed dual numbers with the unit directions of `x`.
+fn seeded<const N: usize>(x: [f64; N]) -> [DualSVec64<N>; N] {
+    std::array::from_fn(|i| {
+        DualSVec64::new(x[i], Derivative::derivative_generic(Const::<N>, U1, i))
+    })
+}
+
+fn gradient<const N: usize>(d: DualSVec64<N>) -> [f64; N] {
+    let v: SVector<f64, N> = d.eps.unwrap_generic(Const::<N>, U1);
+    v.into()
+}
+
+/// Hertz's contact shape from the relative curvatures: inputs [A, B], outputs
+/// [K_H, m_x, m_y, c] — the constant of N = K_H δ^{3/2} and the ellipse factors
+/// `a = m_x (c N)^{1/3}`, `b = m_y (c N)^{1/3}` ([`super::hertz::HertzShape::ellipse_factors`]),
+/// so that the shape (elliptic integrals of A/B) is computed once per contact and evaluation,
+/// for the normal load and for the creep forces.
+#[derive(Debug)]
+struct HertzShapeFn {
+    material: Material,
+}
+
+impl HertzShapeFn {
+    fn outputs<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, a: D, b: D) -> [D; 4] {
+        match HertzTable::global().shape(a, b) {
+            Ok(s) => {
+                let (mx, my, c) = s.ellipse_factors(&self.material);
+                [s.hertz_constant(&self.material), mx, my, c]
+            }
+            Err(_) => [D::from(f64::NAN); 4],
+        }
+    }
+}
+
+impl ExternalFn for HertzShapeFn {
+    fn name(&self) -> &'static str {
+        "hertz_shape"
+    }
+    fn n_in(&self) -> usize {
+        2
+    }
+    fn n_out(&self) -> usize {
+        4
+    }
+    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
+        match jac {
+            None => out.copy_from_slice(&self.outputs(x[0], x[1])),
+            Some(j) => {
+                let v = seeded([x[0], x[1]]);
+                for (o, d) in self.outputs(v[0], v[1]).iter().enumerate() {
+                    out[o] = d.re;
+                    j[2 * o..2 * o + 2].copy_from_slice(&gradient(*d));
+                }
+                if out[0].is_nan() {
+                    // curvatures outside Hertz theory: no partials either
+                    j.fill(f64::NAN);
+                }
+            }
+        }
+    }
+}
+
+/// u^{3/2} for u ≥ 0, as u √u: several times cheaper than `powf`, the same to an ulp.
+#[inline]
+fn pow15(u: f64) -> f64 {
+    u * u.sqrt()
+}
+
+/// u^{2/3} for u ≥ 0, as ∛u²: a cube root is several times cheaper than `powf`.
+#[inline]
+fn pow23(u: f64) -> f64 {
+    let c = u.cbrt();
+    c * c
+}
+
+/// Normal loads of a wheelset whose vertical is prescribed: inputs
+/// [Q, Δ_L, Δ_R, K_L, K_R, c_L, c_R], outputs [N_L, N_R], with N_i = K_i max(δ0 + Δ_i, 0)^{3/2}
+/// and the common approach δ0 solving Σ c_i N_i = Q (c_i = cos γ_i).
+#[derive(Debug)]
+struct QuasiStaticNormalFn;
+
+impl QuasiStaticNormalFn {
+    fn loads(q: f64, d: [f64; 2], k: [f64; 2], c: [f64; 2], d0: f64) -> (f64, f64) {
+        let mut f = -q;
+        let mut df = 0.0;
+        for i in 0..2 {
+            let u = (d0 + d[i]).max(0.0);
+            f += c[i] * k[i] * pow15(u);
+            df += c[i] * k[i] * 1.5 * u.sqrt();
+        }
+        (f, df)
+    }
+
+    /// δ0 by safeguarded Newton (the residual is increasing and convex where loaded).
+    fn solve(q: f64, d: [f64; 2], k: [f64; 2], c: [f64; 2]) -> f64 {
+        let w = [c[0] * k[0], c[1] * k[1]];
+        let ck = w[0] + w[1];
+        // bracket: at lo both wheels are unloaded; the upper end, where one wheel alone
+        // carries the load, is only needed (and computed) if Newton leaves the bracket
+        let mut lo = -d[0].max(d[1]);
+        let mut hi = f64::INFINITY;
+        let upper = || -d[0].min(d[1]) + pow23(q / w[0].min(w[1]).max(1e-300));
+        // the common approach of equal offsets at the stiffness-weighted mean offset: its
+        // residual is second order in the offsets' spread
+        let mut x = pow23(q / ck) - (w[0] * d[0] + w[1] * d[1]) / ck;
+        if !(x > lo) {
+            hi = upper();
+            x = 0.5 * (lo + hi);
+        }
+        for _ in 0..100 {
+            let (f, df) = Self::loads(q, d, k, c, x);
+            if f.abs() <= 1e-13 * q {
+                break;
+            }
+            if f > 0.0 {
+                hi = x;
+            } else {
+                lo = x;
+            }
+            let newton = if df > 0.0 { x - f / df } else { f64::NAN };
+            x = if newton > lo && newton < hi {
+                newton
+            } else {
+                if hi == f64::INFINITY {
+                    hi = upper();
+                }
+                0.5 * (lo + hi)
+            };
+            if hi - lo <= 1e-16 * (1.0 + x.abs()) {
+                break;
+            }
+        }
+        x
+    }
+}
+
+impl ExternalFn for QuasiStaticNormalFn {
+    fn name(&self) -> &'static str {
+        "quasi_static_normal_loads"
+    }
+    fn n_in(&self) -> usize {
+        7
+    }
+    fn n_out(&self) -> usize {
+        2
+    }
+    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
+        let q = x[0];
+        let d = [x[1], x[2]];
+        let k = [x[3], x[4]];
+        let c = [x[5], x[6]];
+        if !(q > 0.0) {
+            // no load to carry: the wheelset lifts off (an event stops the run)
+            out.fill(0.0);
+            if let Some(j) = jac {
+                j.fill(0.0);
+            }
+            return;
+        }
+        let d0 = Self::solve(q, d, k, c);
+        let u = [(d0 + d[0]).max(0.0), (d0 + d[1]).max(0.0)];
+        for i in 0..2 {
+            out[i] = k[i] * pow15(u[i]);
+        }
+        let Some(j) = jac else { return };
+        // implicit function theorem on f(δ0, x) = Σ c_i K_i u_i^{3/2} − Q = 0
+        let s = [1.5 * k[0] * u[0].sqrt(), 1.5 * k[1] * u[1].sqrt()]; // ∂N_i/∂δ0
+        let df_dd0 = c[0] * s[0] + c[1] * s[1];
+        // ∂f/∂x for x = [Q, Δ_L, Δ_R, K_L, K_R, c_L, c_R]
+        let df = [
+            -1.0,
+            c[0] * s[0],
+            c[1] * s[1],
+            c[0] * pow15(u[0]),
+            c[1] * pow15(u[1]),
+            out[0],
+            out[1],
+        ];
+        for i in 0..2 {
+            for m in 0..7 {
+                let dd0 = if df_dd0 > 0.0 { -df[m] / df_dd0 } else { 0.0 };
+                let mut v = s[i] * dd0;
+                if m == 1 + i {
+                    v += s[i];
+                }
+                if m == 3 + i {
+                    v += pow15(u[i]);
+                }
+                j[i * 7 + m] = v;
+            }
+        }
+    }
+}
+
+/// Creep forces and the contact ellipse: inputs [N, m_x, m_y, c, ξx, ξy, φ] (the ellipse
+/// factors of [`HertzShapeFn`]), outputs [Fx, Fy, Mz, a, b] with Hertz's
+/// `a = m_x (c N)^{1/3}`, `b = m_y (c N)^{1/3}`. The creepages are multiplied by
+/// `creep_scale` before the law sees them (a factor on every creep coefficient of the linear
+/// and saturated-linear laws).
+#[derive(Debug)]
+struct CreepFn {
+    mechanics: Arc<ContactMechanics>,
+    friction: f64,
+    creep_scale: f64,
+}
+
+impl CreepFn {
+    fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 7]) -> [D; 5] {
+        if !(x[0].re() > 0.0) {
+            // no load: no ellipse and no creep forces (Hertz's contact "none")
+            return [D::zero(); 5];
+        }
+        let alpha = (x[0] * x[3]).cbrt();
+        let (a, b) = (x[1] * alpha, x[2] * alpha);
+        let k = self.creep_scale;
+        let f = self.mechanics.creep_forces(&CreepInput {
+            normal_force: x[0],
+            a,
+            b,
+            xi_x: x[4] * k,
+            xi_y: x[5] * k,
+            phi: x[6] * k,
+            mu: D::from(self.friction),
+        });
+        [f.fx, f.fy, f.mz, a, b]
+    }
+}
+
+impl ExternalFn for CreepFn {
+    fn name(&self) -> &'static str {
+        "creep_forces"
+    }
+    fn n_in(&self) -> usize {
+        7
+    }
+    fn n_out(&self) -> usize {
+        5
+    }
+    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
+        let xs: [f64; 7] = std::array::from_fn(|i| x[i]);
+        match jac {
+            None => out.copy_from_slice(&self.forces(xs)),
+            Some(j) => {
+                for (o, d) in self.forces(seeded(xs)).iter().enumerate() {
+                    out[o] = d.re;
+                    j[o * 7..o * 7 + 7].copy_from_slice(&gradient(*d));
+                }
+            }
+        }
+    }
+}
+
+/// Creep forces with the contact mechanics of a precomputed table: inputs
+/// [N, N0, a0, b0, C11, C22, C23, ξx, ξy, φ], outputs [Fx, Fy, Mz, a, b]. The ellipse is the
+/// tabulated one scaled by Hertz's (N/N0)^{1/3} (a/b, hence C11…C23, do not change with the
+/// load); the creep law gets the tabulated coefficients. No spin moment: such a table has no
+/// C33 (DYTSI leaves the spin moment out, `WheelSetComponent::SHE`).
+#[derive(Debug)]
+struct TabulatedCreepFn {
+    mechanics: Arc<ContactMechanics>,
+    friction: f64,
+    creep_scale: f64,
+}
+
+impl TabulatedCreepFn {
+    fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 10]) -> [D; 5] {
+        let zero = D::zero();
+        if x[0].re() <= 0.0 || x[1].re() <= 0.0 {
+            return [zero; 5];
+        }
+        let ratio = (x[0] / x[1]).cbrt();
+        let (a, b) = (x[2] * ratio, x[3] * ratio);
+        let k = self.creep_scale;
+        let inp = CreepInput {
+            normal_force: x[0],
+            a,
+            b,
+            xi_x: x[7] * k,
+            xi_y: x[8] * k,
+            phi: x[9] * k,
+            mu: D::from(self.friction),
+        };
+        let c = KalkerCoefficients {
+            c11: x[4],
+            c22: x[5],
+            c23: x[6],
+            c33: zero,
+        };
+        let f = self.mechanics.creep_forces_with_coefficients(&inp, &c);
+        [f.fx, f.fy, zero, a, b]
+    }
+}
+
+impl ExternalFn for TabulatedCreepFn {
+    fn name(&self) -> &'static str {
+        "creep_forces_tabulated"
+    }
+    fn n_in(&self) -> usize {
+        10
+    }
+    fn n_out(&self) -> usize {
+        5
+    }
+    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
+        let xs: [f64; 10] = std::array::from_fn(|i| x[i]);
+        match jac {
+            None => out.copy_from_slice(&self.forces(xs)),
+            Some(j) => {
+                let r = self.forces(seeded(xs));
+                for (o, d) in r.iter().enumerate() {
+                    out[o] = d.re;
+                    j[o * 10..o * 10 + 10].copy_from_slice(&gradient(*d));
+                }
+            }
+        }
+    }
+}
+
+/// The smallest relative lateral curvature B [1/m] passed to Hertz: near-conformal contact
+/// (B → 0) is outside Hertz theory; the contact is then treated as a very elongated ellipse.
+const B_MIN: f64 = 1e-3;
+
+/// Inputs of [`WheelsetContactFn`]: the wheelset's motion relative to the track (`y − y_a`,
+/// `z − z_v`, `φ − φ_t` and their rates), its yaw, its absolute longitudinal, pitch and yaw
+/// rates, and the vertical load the rails carry (track-following normal contact; unused by
+/// the elastic one).
+pub mod input {
+    pub const Y: usize = 0;
+    pub const Z: usize = 1;
+    pub const ROLL: usize = 2;
+    pub const YAW: usize = 3;
+    pub const Y_DOT: usize = 4;
+    pub const Z_DOT: usize = 5;
+    pub const ROLL_DOT: usize = 6;
+    pub const X_DOT: usize = 7;
+    pub const PITCH_DOT: usize = 8;
+    pub const YAW_DOT: usize = 9;
+    pub const LOAD: usize = 10;
+    pub const COUNT: usize = 11;
+}
+
+/// Outputs of [`WheelsetContactFn`].
+pub mod output {
+    /// Generalised forces on the wheelset, x, y, z, roll, pitch, yaw (track frame, at its
+    /// centre: both wheels' forces, their moments and the spin moments).
+    pub const GENERALISED: usize = 0;
+    /// The first of each wheel's quantities ([`super::WHEEL_QUANTITIES`]), left then right.
+    pub const WHEEL: usize = 6;
+    pub const SUM_Y: usize = WHEEL + 2 * super::WHEEL_QUANTITIES.len();
+    /// The table's wheelset roll and height at the lateral displacement.
+    pub const ROLL_TABLE: usize = SUM_Y + 1;
+    pub const Z_TABLE: usize = SUM_Y + 2;
+    /// Hertz constants K_H of the two wheels [N/m^{3/2}].
+    pub const HERTZ_CONSTANT: usize = SUM_Y + 3;
+    pub const COUNT: usize = SUM_Y + 5;
+}
+
+/// Per wheel, in output order: name and unit.
+pub const WHEEL_QUANTITIES: [(&str, &str); 16] = [
+    ("N", "N"),
+    ("Fx", "N"),
+    ("Fy", "N"),
+    ("Mz", "N m"),
+    ("xi_x", "-"),
+    ("xi_y", "-"),
+    ("spin", "1/m"),
+    ("Y", "N"),
+    ("Q", "N"),
+    ("YQ", "-"),
+    ("radius", "m"),
+    ("gamma", "rad"),
+    ("contact_y", "m"),
+    ("a", "m"),
+    ("b", "m"),
+    ("approach", "m"),
+];
+
+/// Index of wheel `i`'s quantity `name` among the outputs.
+pub fn wheel_output(i: usize, name: &str) -> usize {
+    let k = WHEEL_QUANTITIES
+        .iter()
+        .position(|(n, _)| *n == name)
+        .expect("a wheel quantity");
+    output::WHEEL + i * WHEEL_QUANTITIES.len() + k
+}
+
+const NIN: usize = input::COUNT;
+const NOUT: usize = output::COUNT;
+
+/// A scalar the kernel computes with: `f64` for values, [`Grad`] for values with their
+/// gradient over the kernel's inputs.
+pub trait KernelScalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + AddAssign
+{
+    const DERIVATIVES: bool;
+    fn constant(v: f64) -> Self;
+    fn re(&self) -> f64;
+    fn sqrt(self) -> Self;
+    fn sin_cos(self) -> (Self, Self);
+    fn powf(self, p: f64) -> Self;
+    /// The scalar of a quantity with value `v` and partials `grad` with respect to `args`
+    /// (the chain rule through a sub-function evaluated on its own inputs).
+    fn lift(v: f64, grad: &[f64], args: &[Self]) -> Self;
+}
+
+impl KernelScalar for f64 {
+    const DERIVATIVES: bool = false;
+    #[inline]
+    fn constant(v: f64) -> Self {
+        v
+    }
+    #[inline]
+    fn re(&self) -> f64 {
+        *self
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        f64::sin_cos(self)
+    }
+    #[inline]
+    fn powf(self, p: f64) -> Self {
+        f64::powf(self, p)
+    }
+    #[inline]
+    fn lift(v: f64, _: &[f64], _: &[Self]) -> Self {
+        v
+    }
+}
+
+/// A value with its gradient over the kernel's [`input`]s (forward mode, dense: the kernel's
+/// quantities depend on most of its 11 inputs, and a fixed array keeps every operation a
+/// short loop the compiler vectorises).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grad {
+    pub v: f64,
+    pub d: [f64; NIN],
+}
+
+impl Grad {
+    /// The kernel's input `i` with value `v`.
+    fn seed(v: f64, i: usize) -> Self {
+        let mut d = [0.0; NIN];
+        d[i] = 1.0;
+        Self { v, d }
+    }
+    #[inline]
+    fn chain(self, v: f64, dv: f64) -> Self {
+        Self {
+            v,
+            d: self.d.map(|x| x * dv),
+        }
+    }
+}
+
+impl Add for Grad {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Self {
+            v: self.v + o.v,
+            d: std::array::from_fn(|k| self.d[k] + o.d[k]),
+        }
+    }
+}
+impl Sub for Grad {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Self {
+            v: self.v - o.v,
+            d: std::array::from_fn(|k| self.d[k] - o.d[k]),
+        }
+    }
+}
+// the product rule adds
+#[allow(clippy::suspicious_arithmetic_impl)]
+impl Mul for Grad {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Self {
+            v: self.v * o.v,
+            d: std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]),
+        }
+    }
+}
+impl Div for Grad {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        let inv = 1.0 / o.v;
+        let v = self.v * inv;
+        Self {
+            v,
+            d: std::array::from_fn(|k| (self.d[k] - v * o.d[k]) * inv),
+        }
+    }
+}
+impl Neg for Grad {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Self {
+            v: -self.v,
+            d: self.d.map(|x| -x),
+        }
+    }
+}
+impl Add<f64> for Grad {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: f64) -> Self {
+        Self {
+            v: self.v + o,
+            d: self.d,
+        }
+    }
+}
+impl Mul<f64> for Grad {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: f64) -> Self {
+        Self {
+            v: self.v * o,
+            d: self.d.map(|x| x * o),
+        }
+    }
+}
+impl AddAssign for Grad {
+    #[inline]
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}
+
+impl KernelScalar for Grad {
+    const DERIVATIVES: bool = true;
+    #[inline]
+    fn constant(v: f64) -> Self {
+        Self { v, d: [0.0; NIN] }
+    }
+    #[inline]
+    fn re(&self) -> f64 {
+        self.v
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        let r = self.v.sqrt();
+        self.chain(r, 0.5 / r)
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = self.v.sin_cos();
+        (self.chain(s, c), self.chain(c, -s))
+    }
+    #[inline]
+    fn powf(self, p: f64) -> Self {
+        let r = self.v.powf(p);
+        self.chain(r, p * self.v.powf(p - 1.0))
+    }
+    #[inline]
+    fn lift(v: f64, grad: &[f64], args: &[Self]) -> Self {
+        let mut d = [0.0; NIN];
+        for (g, a) in grad.iter().zip(args) {
+            for k in 0..NIN {
+                d[k] += g * a.d[k];
+            }
+        }
+        Self { v, d }
+    }
+}
+
+/// `f` at `args`: values, and with derivatives the partials chained to the kernel's inputs.
+#[inline]
+fn call<D: KernelScalar, const K: usize, const M: usize>(
+    f: &dyn ExternalFn,
+    args: [D; K],
+) -> [D; M] {
+    let x: [f64; K] = args.map(|a| a.re());
+    let mut out = [0.0; M];
+    if D::DERIVATIVES {
+        let mut jac = [0.0; 64];
+        f.eval(&x, &mut out, Some(&mut jac[..K * M]));
+        std::array::from_fn(|o| D::lift(out[o], &jac[o * K..o * K + K], &args))
+    } else {
+        f.eval(&x, &mut out, None);
+        out.map(D::constant)
+    }
+}
+
+/// A contact-table column at the lateral displacement `y` (segment `k`, local `t`).
+#[inline]
+fn column<D: KernelScalar>(c: &ColumnTable, (k, t): (usize, f64), y: D) -> D {
+    let v = c.eval_in(k, t, TableKind::Value);
+    if D::DERIVATIVES {
+        D::lift(v, &[c.eval_in(k, t, TableKind::D1)], &[y])
+    } else {
+        D::constant(v)
+    }
+}
+
+/// The slope of a contact-table column at `y` (with derivatives: its own slope, D2).
+#[inline]
+fn column_slope<D: KernelScalar>(c: &ColumnTable, (k, t): (usize, f64), y: D) -> D {
+    let v = c.eval_in(k, t, TableKind::D1);
+    if D::DERIVATIVES {
+        D::lift(v, &[c.eval_in(k, t, TableKind::D2)], &[y])
+    } else {
+        D::constant(v)
+    }
+}
+
+/// The contact of one wheelset with its rails (inputs [`input`], outputs [`output`]).
+#[derive(Debug)]
+pub struct WheelsetContactFn {
+    pub columns: TableColumns,
+    pub mechanics: Arc<ContactMechanics>,
+    pub material: Material,
+    pub friction: f64,
+    pub creep_scale: f64,
+    /// Elastic normal contact (Hertz from the approach); otherwise the loads carry the load
+    /// input (track-following).
+    pub elastic: bool,
+    pub creep_forces: bool,
+    pub normal_damping: f64,
+    /// Running speed [m/s].
+    pub speed: f64,
+    /// Spin of the wheelset about its axle [rad/s].
+    pub spin: f64,
+}
+
+impl WheelsetContactFn {
+    fn outputs<D: KernelScalar>(&self, x: &[D; NIN], out: &mut [D; NOUT]) {
+        let [
+            y_r,
+            z_r,
+            phi_r,
+            psi,
+            ydot,
+            zdot,
+            phidot,
+            xdot,
+            thetadot,
+            psidot,
+            load,
+        ] = *x;
+        let c = &self.columns;
+        let zero = D::constant(0.0);
+        // every column of a contact table shares its grid
+        let at = c.roll.segment(y_r.re());
+        let roll_tab = column(&c.roll, at, y_r);
+        let z_tab = column(&c.z, at, y_r);
+        let dphi = phi_r - roll_tab;
+        let dz = z_tab - z_r;
+
+        let hertz = HertzShapeFn {
+            material: self.material,
+        };
+        let mut r = [zero; 2];
+        let mut l = [zero; 2];
+        let mut gamma = [zero; 2];
+        let mut yc = [zero; 2];
+        let mut cg = [zero; 2];
+        let mut sg = [zero; 2];
+        let mut k = [zero; 2];
+        // Hertz's ellipse factors m_x, m_y, c, or the tabulated N0, a0, b0, C11, C22, C23
+        let mut ellipse = [[zero; 3]; 2];
+        let mut tab_mech = [[zero; 6]; 2];
+        let mut approach = [zero; 2];
+        for i in 0..2 {
+            r[i] = column(&c.radius[i], at, y_r);
+            gamma[i] = column(&c.gamma[i], at, y_r);
+            yc[i] = column(&c.y_contact[i], at, y_r);
+            l[i] = yc[i] - y_r;
+            (sg[i], cg[i]) = gamma[i].sin_cos();
+            if let Some(tm) = &c.tabulated {
+                // tabulated mechanics: K = N0/q0^{3/2} (Hertz through the tabulated state)
+                let n0 = column(&tm.normal[i], at, y_r);
+                let q0 = column(&tm.penetration[i], at, y_r);
+                k[i] = n0 / q0.powf(1.5);
+                tab_mech[i] = [
+                    n0,
+                    column(&tm.semi_a[i], at, y_r),
+                    column(&tm.semi_b[i], at, y_r),
+                    column(&tm.c11[i], at, y_r),
+                    column(&tm.c22[i], at, y_r),
+                    column(&tm.c23[i], at, y_r),
+                ];
+            } else {
+                let a_curv = column(&c.curvature_rolling[i], at, y_r) * 0.5;
+                let b_raw = column(&c.curvature_lateral[i], at, y_r) * 0.5;
+                let b_curv = if b_raw.re() > B_MIN {
+                    b_raw
+                } else {
+                    D::constant(B_MIN)
+                };
+                let [kh, mx, my, cc] = call::<D, 2, 4>(&hertz, [a_curv, b_curv]);
+                k[i] = kh;
+                ellipse[i] = [mx, my, cc];
+            }
+            // approach along the normal: δn = [(z_tab − z_r) − (φ_r − φ_tab) l] cos γ
+            approach[i] = (dz - dphi * l[i]) * cg[i];
+        }
+
+        let mut normal = [zero; 2];
+        if self.elastic {
+            for i in 0..2 {
+                let u = approach[i];
+                normal[i] = if u.re() > 0.0 {
+                    k[i] * (u * u.sqrt())
+                } else {
+                    zero
+                };
+            }
+        } else {
+            // Σ N_i cos γ_i = load, around a common approach with offsets
+            // Δ_i = −(φ_r − φ_tab) l_i cos γ_i
+            let d = [0, 1].map(|i| -(dphi * l[i] * cg[i]));
+            normal = call::<D, 7, 2>(
+                &QuasiStaticNormalFn,
+                [load, d[0], d[1], k[0], k[1], cg[0], cg[1]],
+            );
+        }
+        if self.normal_damping > 0.0 {
+            // −c δ̇n along the normal, δ̇n the total time derivative of the approach:
+            // ∂δ/∂y_r ẏ_r + ∂δ/∂z_r ż_r + ∂δ/∂φ_r φ̇_r
+            let droll = column_slope(&c.roll, at, y_r);
+            let dztab = column_slope(&c.z, at, y_r);
+            for i in 0..2 {
+                let dyc = column_slope(&c.y_contact[i], at, y_r);
+                let dgamma = column_slope(&c.gamma[i], at, y_r);
+                let dl = dyc - D::constant(1.0);
+                let d_dy = (dztab + droll * l[i] - dphi * dl) * cg[i]
+                    - (dz - dphi * l[i]) * sg[i] * dgamma;
+                let rate = d_dy * ydot - cg[i] * zdot - l[i] * cg[i] * phidot;
+                let n = normal[i] + rate * self.normal_damping;
+                normal[i] = if n.re() > 0.0 { n } else { zero };
+            }
+        }
+
+        // creepages, creep forces and the forces on the wheelset
+        let (v, om) = (self.speed, self.spin);
+        let inv_v = 1.0 / v;
+        let omega_x = phidot - psi * om;
+        let omega_y = thetadot + om;
+        let omega_z = psidot + phi_r * om;
+        let mut force = [zero; 6];
+        let mut fy_sum = zero;
+        let tab_creep = TabulatedCreepFn {
+            mechanics: Arc::clone(&self.mechanics),
+            friction: self.friction,
+            creep_scale: self.creep_scale,
+        };
+        let creep = CreepFn {
+            mechanics: Arc::clone(&self.mechanics),
+            friction: self.friction,
+            creep_scale: self.creep_scale,
+        };
+        for i in 0..2 {
+            let si = if i == 0 { 1.0 } else { -1.0 };
+            // material velocity of the wheel at the contact
+            let vx = xdot + v - omega_y * r[i] - psidot * l[i];
+            let vy = ydot + omega_x * r[i];
+            let vz = zdot + phidot * l[i];
+            let xi_x = vx * inv_v;
+            let xi_y = (vy * cg[i] + vz * sg[i] * si) * inv_v;
+            let spin = (omega_y * sg[i] * (-si) + omega_z * cg[i]) * inv_v;
+            let [fx, fy, mz, semi_a, semi_b] = if c.tabulated.is_some() {
+                let [n0, a0, b0, c11, c22, c23] = tab_mech[i];
+                call::<D, 10, 5>(
+                    &tab_creep,
+                    [normal[i], n0, a0, b0, c11, c22, c23, xi_x, xi_y, spin],
+                )
+            } else {
+                let [mx, my, cc] = ellipse[i];
+                call::<D, 7, 5>(&creep, [normal[i], mx, my, cc, xi_x, xi_y, spin])
+            };
+            let (fx, fy, mz) = if self.creep_forces {
+                (fx, fy, mz)
+            } else {
+                (zero, zero, zero)
+            };
+            // force of the rail on the wheel in the track frame: Fx x̂ + Fy t + N n
+            let fy_t = fy * cg[i] - normal[i] * sg[i] * si;
+            let fz_t = fy * sg[i] * si + normal[i] * cg[i];
+            // at the contact point (0, l, −(r − φ_r l)) from the wheelset centre, with the spin
+            // moment Mz n about the normal n = (0, −s sin γ, cos γ)
+            let arm_z = -(r[i] - phi_r * l[i]);
+            force[0] += fx;
+            force[1] += fy_t;
+            force[2] += fz_t;
+            force[3] += l[i] * fz_t - arm_z * fy_t;
+            force[4] += arm_z * fx - mz * sg[i] * si;
+            force[5] += mz * cg[i] - l[i] * fx;
+            fy_sum += fy_t;
+            // Y: lateral force of the wheel on the rail, positive outward (away from the
+            // track centre); Q: its vertical force on the rail; Y/Q with Q clamped at 1 N
+            let y_force = -fy_t * si;
+            let q_force = fz_t;
+            let yq = y_force
+                / if q_force.re() > Q_SMALL {
+                    q_force
+                } else {
+                    D::constant(Q_SMALL)
+                };
+            let base = output::WHEEL + i * WHEEL_QUANTITIES.len();
+            out[base..base + WHEEL_QUANTITIES.len()].copy_from_slice(&[
+                normal[i],
+                fx,
+                fy,
+                mz,
+                xi_x,
+                xi_y,
+                spin,
+                y_force,
+                q_force,
+                yq,
+                r[i],
+                gamma[i],
+                yc[i],
+                semi_a,
+                semi_b,
+                approach[i],
+            ]);
+        }
+        out[..6].copy_from_slice(&force);
+        out[output::SUM_Y] = -fy_sum;
+        out[output::ROLL_TABLE] = roll_tab;
+        out[output::Z_TABLE] = z_tab;
+        out[output::HERTZ_CONSTANT] = k[0];
+        out[output::HERTZ_CONSTANT + 1] = k[1];
+    }
+}
+
+/// A small positive load [N] below which Y/Q is not meaningful (its denominator is clamped).
+const Q_SMALL: f64 = 1.0;
+
+impl ExternalFn for WheelsetContactFn {
+    fn name(&self) -> &'static str {
+        "wheelset_contact"
+    }
+    fn n_in(&self) -> usize {
+        NIN
+    }
+    fn n_out(&self) -> usize {
+        NOUT
+    }
+    fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
+        let xs: [f64; NIN] = std::array::from_fn(|i| x[i]);
+        match jac {
+            None => {
+                let mut o = [0.0; NOUT];
+                self.outputs(&xs, &mut o);
+                out.copy_from_slice(&o);
+            }
+            Some(j) => {
+                let mut o = [Grad::constant(0.0); NOUT];
+                self.outputs(&std::array::from_fn(|i| Grad::seed(xs[i], i)), &mut o);
+                for (k, d) in o.iter().enumerate() {
+                    out[k] = d.v;
+                    j[k * NIN..(k + 1) * NIN].copy_from_slice(&d.d);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quasi_static_loads_balance_the_vertical_load_and_have_exact_derivatives() {
+        let f = QuasiStaticNormalFn;
+        let x = [110e3, 2e-5, -3e-5, 9e10, 8e10, 0.999, 0.998];
+        let mut out = [0.0; 2];
+        let mut jac = [0.0; 14];
+        f.eval(&x, &mut out, Some(&mut jac));
+        let total = x[5] * out[0] + x[6] * out[1];
+        assert!((total - x[0]).abs() < 1e-9 * x[0], "{total}");
+        assert!(
+            out[0] > out[1],
+            "the left wheel (larger approach offset, stiffer) carries more"
+        );
+        for m in 0..7 {
+            let h = 1e-6 * x[m].abs().max(1e-9);
+            let mut xp = x;
+            let mut xm = x;
+            xp[m] += h;
+            xm[m] -= h;
+            let mut op = [0.0; 2];
+            let mut om = [0.0; 2];
+            f.eval(&xp, &mut op, None);
+            f.eval(&xm, &mut om, None);
+            for i in 0..2 {
+                let fd = (op[i] - om[i]) / (2.0 * h);
+                let exact = jac[i * 7 + m];
+                assert!(
+                    (fd - exact).abs() <= 1e-5 * fd.abs().max(exact.abs()).max(1e-3),
+                    "∂N{i}/∂x{m}: {exact} vs {fd}"
+                );
+            }
+        }
+    }
+
+    /// The kernel on the S1002 / 54E1 table of the contact-table tests, with SHE creep.
+    fn kernel(elastic: bool, normal_damping: f64) -> WheelsetContactFn {
+        use crate::contact::creep_force::CreepLaw;
+        use crate::contact::geometry::{ContactGeometry, ContactSetup};
+        use crate::contact::profile::{RailProfile, WheelProfile};
+        use crate::contact::table::{ContactTable, LateralGrid};
+        let setup = ContactSetup::symmetric(
+            WheelProfile::s1002(),
+            RailProfile::rail_54e1(),
+            (1.0_f64 / 20.0).atan(),
+            1.435,
+            1.360,
+            0.445,
+        );
+        let g = ContactGeometry::new(&setup).unwrap();
+        let table =
+            ContactTable::compute(&g, &LateralGrid::new(-0.007, 0.007, 0.0005).unwrap()).unwrap();
+        let material = Material::steel();
+        WheelsetContactFn {
+            columns: TableColumns::new(&table),
+            mechanics: Arc::new(ContactMechanics::new(CreepLaw::ShenHedrickElkins, material)),
+            material,
+            friction: 0.4,
+            creep_scale: 1.0,
+            elastic,
+            creep_forces: true,
+            normal_damping,
+            speed: 30.0,
+            spin: 30.0 / 0.445,
+        }
+    }
+
+    #[test]
+    fn wheelset_contact_jacobian_matches_central_differences() {
+        // on the tread, 2.3 mm off centre, moving: every creepage non-zero, partly saturated
+        let mut x = [0.0; NIN];
+        x[input::Y] = 2.3e-3;
+        x[input::YAW] = 1.5e-3;
+        x[input::Y_DOT] = 0.05;
+        x[input::Z_DOT] = 0.01;
+        x[input::ROLL_DOT] = 0.02;
+        x[input::X_DOT] = 0.003;
+        x[input::PITCH_DOT] = -0.4;
+        x[input::YAW_DOT] = 0.03;
+        for (elastic, damping) in [(false, 0.0), (true, 0.0), (true, 2e5)] {
+            let f = kernel(elastic, damping);
+            let mut x = x;
+            // rolled by 10 µrad from the table's roll at y (both wheels stay loaded), and for
+            // the elastic contact lowered by 0.1 mm from the table's height
+            let mut o = [0.0; NOUT];
+            f.eval(&x, &mut o, None);
+            x[input::ROLL] = o[output::ROLL_TABLE] + 1e-5;
+            if elastic {
+                x[input::Z] = o[output::Z_TABLE] - 1.1e-4;
+            } else {
+                x[input::LOAD] = 110e3;
+            }
+            let mut out = [0.0; NOUT];
+            let mut jac = vec![0.0; NOUT * NIN];
+            f.eval(&x, &mut out, Some(&mut jac));
+            let mut value_only = [0.0; NOUT];
+            f.eval(&x, &mut value_only, None);
+            for k in 0..NOUT {
+                assert!(
+                    (out[k] - value_only[k]).abs() <= 1e-12 * out[k].abs(),
+                    "output {k}: {} with derivatives, {} without",
+                    out[k],
+                    value_only[k]
+                );
+            }
+            let n_left = out[wheel_output(0, "N")];
+            assert!(n_left > 20e3, "loaded: {n_left}");
+            for m in 0..NIN {
+                let h = if m <= input::YAW { 1e-8 } else { 1e-6 };
+                let (mut xp, mut xm) = (x, x);
+                xp[m] += h;
+                xm[m] -= h;
+                let (mut op, mut om) = ([0.0; NOUT], [0.0; NOUT]);
+                f.eval(&xp, &mut op, None);
+                f.eval(&xm, &mut om, None);
+                for k in 0..NOUT {
+                    let fd = (op[k] - om[k]) / (2.0 * h);
+                    let exact = jac[k * NIN + m];
+                    let scale = fd.abs().max(exact.abs()).max(1e-6 * out[k].abs() / h);
+                    assert!(
+                        (fd - exact).abs() <= 1e-4 * scale + 1e-9,
+                        "elastic {elastic}, damping {damping}: ∂out{k}/∂in{m} = {exact}, \
+                         central difference {fd}"
+                    );
+                }
+            }
+        }
+    }
+}
