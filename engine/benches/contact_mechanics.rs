@@ -100,5 +100,63 @@ fn bench_element(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench, bench_element);
+/// The contact of both wheels of a wheelset as the element evaluates it (`WheelsetContactFn`:
+/// table lookups at the lateral displacement, Hertz's shape, the quasi-static normal loads,
+/// creepages, Kalker linear with Shen–Hedrick–Elkins saturation, the forces on the wheelset)
+/// — value only, and with its Jacobian block over the 11 inputs: issue 4's "one wheel–rail
+/// contact evaluation" is half of it.
+fn bench_contact_kernel(c: &mut Criterion) {
+    use engine::contact::element::TableColumns;
+    use engine::contact::geometry::{ContactGeometry, ContactSetup};
+    use engine::contact::profile::{RailProfile, WheelProfile};
+    use engine::contact::table::{ContactTable, LateralGrid};
+    use engine::contact::wheelset_contact::{WheelsetContactFn, input, output};
+    use engine::expr::ExternalFn;
+    let setup = ContactSetup::symmetric(
+        WheelProfile::s1002(),
+        RailProfile::rail_54e1(),
+        (1.0_f64 / 20.0).atan(),
+        1.435,
+        1.360,
+        0.445,
+    );
+    let g = ContactGeometry::new(&setup).expect("geometry");
+    let table = ContactTable::compute(&g, &LateralGrid::new(-0.01, 0.01, 0.0001).expect("grid"))
+        .expect("table");
+    let material = Material::steel();
+    let f = WheelsetContactFn {
+        columns: TableColumns::new(&table),
+        mechanics: std::sync::Arc::new(ContactMechanics::new(
+            CreepLaw::ShenHedrickElkins,
+            material,
+        )),
+        material,
+        friction: 0.4,
+        creep_scale: 1.0,
+        elastic: false,
+        creep_forces: true,
+        normal_damping: 0.0,
+        speed: 31.7,
+        spin: 31.7 / 0.445,
+    };
+    let mut x = [0.0; input::COUNT];
+    x[input::Y] = 2.3e-3;
+    x[input::Y_DOT] = 0.05;
+    x[input::ROLL_DOT] = 0.02;
+    x[input::YAW] = 1.5e-3;
+    x[input::YAW_DOT] = 0.03;
+    x[input::LOAD] = 110e3;
+    let mut out = vec![0.0; output::COUNT];
+    f.eval(&x, &mut out, None);
+    x[input::ROLL] = out[output::ROLL_TABLE] + 1e-5;
+    let mut jac = vec![0.0; output::COUNT * input::COUNT];
+    c.bench_function("wheelset_contact two wheels, value", |b| {
+        b.iter(|| f.eval(black_box(&x), &mut out, None));
+    });
+    c.bench_function("wheelset_contact two wheels, with jacobian", |b| {
+        b.iter(|| f.eval(black_box(&x), &mut out, Some(&mut jac)));
+    });
+}
+
+criterion_group!(benches, bench, bench_element, bench_contact_kernel);
 criterion_main!(benches);

@@ -128,9 +128,14 @@ impl QuasiStaticNormalFn {
         let mut lo = -d[0].max(d[1]);
         let mut hi = f64::INFINITY;
         let upper = || -d[0].min(d[1]) + pow23(q / w[0].min(w[1]).max(1e-300));
-        // the common approach of equal offsets at the stiffness-weighted mean offset: its
-        // residual is second order in the offsets' spread
-        let mut x = pow23(q / ck) - (w[0] * d[0] + w[1] * d[1]) / ck;
+        // Start from the expansion in the offsets' spread about their stiffness-weighted mean
+        // D̄: with s = δ0 + D̄ and e_i = Δ_i − D̄ (Σ w_i e_i = 0),
+        // Σ w_i (s + e_i)^{3/2} = W s^{3/2} + (3/8) s^{-1/2} Σ w_i e_i² + O(e³), so
+        // s ≈ s0 − Σ w_i e_i² / (4 W s0), s0 = (Q/W)^{2/3}: a residual of third order.
+        let mean = (w[0] * d[0] + w[1] * d[1]) / ck;
+        let s0 = pow23(q / ck);
+        let spread = w[0] * (d[0] - mean).powi(2) + w[1] * (d[1] - mean).powi(2);
+        let mut x = s0 - spread / (4.0 * ck * s0) - mean;
         if !(x > lo) {
             hi = upper();
             x = 0.5 * (lo + hi);
