@@ -138,6 +138,12 @@ fn bench_contact_kernel(c: &mut Criterion) {
         normal_damping: 0.0,
         speed: 31.7,
         spin: 31.7 / 0.445,
+        // a wheelset whose vertical follows the track and that neither pitches nor moves
+        // longitudinally (the Corail's): its height, vertical, longitudinal and pitch rates
+        // are constant zeros in the graph
+        varying: std::array::from_fn(|i| {
+            ![input::Z, input::Z_DOT, input::X_DOT, input::PITCH_DOT].contains(&i)
+        }),
     };
     let mut x = [0.0; input::COUNT];
     x[input::Y] = 2.3e-3;

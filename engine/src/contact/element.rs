@@ -423,6 +423,7 @@ impl ForceElement for WheelRail {
             normal_damping: self.normal_damping,
             speed: self.speed,
             spin: self.spin,
+            varying: x.map(|n| g.const_value(n).is_none()),
         }));
         let call = g.call_site(contact, x.to_vec());
         let out = |g: &mut crate::expr::Graph, k: usize| g.call_output(call, k);

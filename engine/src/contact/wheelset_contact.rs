@@ -472,19 +472,19 @@ impl KernelScalar for f64 {
     }
 }
 
-/// A value with its gradient over the kernel's [`input`]s (forward mode, dense: the kernel's
-/// quantities depend on most of its 11 inputs, and a fixed array keeps every operation a
-/// short loop the compiler vectorises).
+/// A value with its gradient over `N` of the kernel's [`input`]s, those that are not
+/// constant in the model (forward mode, dense: the kernel's quantities depend on most of
+/// them, and a fixed array keeps every operation a short loop the compiler vectorises).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Grad {
+pub struct Grad<const N: usize> {
     pub v: f64,
-    pub d: [f64; NIN],
+    pub d: [f64; N],
 }
 
-impl Grad {
-    /// The kernel's input `i` with value `v`.
+impl<const N: usize> Grad<N> {
+    /// The `i`-th varying input with value `v`.
     fn seed(v: f64, i: usize) -> Self {
-        let mut d = [0.0; NIN];
+        let mut d = [0.0; N];
         d[i] = 1.0;
         Self { v, d }
     }
@@ -497,7 +497,7 @@ impl Grad {
     }
 }
 
-impl Add for Grad {
+impl<const N: usize> Add for Grad<N> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
@@ -507,7 +507,7 @@ impl Add for Grad {
         }
     }
 }
-impl Sub for Grad {
+impl<const N: usize> Sub for Grad<N> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
@@ -519,7 +519,7 @@ impl Sub for Grad {
 }
 // the product rule adds
 #[allow(clippy::suspicious_arithmetic_impl)]
-impl Mul for Grad {
+impl<const N: usize> Mul for Grad<N> {
     type Output = Self;
     #[inline]
     fn mul(self, o: Self) -> Self {
@@ -529,7 +529,7 @@ impl Mul for Grad {
         }
     }
 }
-impl Div for Grad {
+impl<const N: usize> Div for Grad<N> {
     type Output = Self;
     #[inline]
     fn div(self, o: Self) -> Self {
@@ -541,7 +541,7 @@ impl Div for Grad {
         }
     }
 }
-impl Neg for Grad {
+impl<const N: usize> Neg for Grad<N> {
     type Output = Self;
     #[inline]
     fn neg(self) -> Self {
@@ -551,7 +551,7 @@ impl Neg for Grad {
         }
     }
 }
-impl Add<f64> for Grad {
+impl<const N: usize> Add<f64> for Grad<N> {
     type Output = Self;
     #[inline]
     fn add(self, o: f64) -> Self {
@@ -561,7 +561,7 @@ impl Add<f64> for Grad {
         }
     }
 }
-impl Mul<f64> for Grad {
+impl<const N: usize> Mul<f64> for Grad<N> {
     type Output = Self;
     #[inline]
     fn mul(self, o: f64) -> Self {
@@ -571,18 +571,18 @@ impl Mul<f64> for Grad {
         }
     }
 }
-impl AddAssign for Grad {
+impl<const N: usize> AddAssign for Grad<N> {
     #[inline]
     fn add_assign(&mut self, o: Self) {
         *self = *self + o;
     }
 }
 
-impl KernelScalar for Grad {
+impl<const N: usize> KernelScalar for Grad<N> {
     const DERIVATIVES: bool = true;
     #[inline]
     fn constant(v: f64) -> Self {
-        Self { v, d: [0.0; NIN] }
+        Self { v, d: [0.0; N] }
     }
     #[inline]
     fn re(&self) -> f64 {
@@ -605,9 +605,9 @@ impl KernelScalar for Grad {
     }
     #[inline]
     fn lift(v: f64, grad: &[f64], args: &[Self]) -> Self {
-        let mut d = [0.0; NIN];
+        let mut d = [0.0; N];
         for (g, a) in grad.iter().zip(args) {
-            for k in 0..NIN {
+            for k in 0..N {
                 d[k] += g * a.d[k];
             }
         }
@@ -672,6 +672,9 @@ pub struct WheelsetContactFn {
     pub speed: f64,
     /// Spin of the wheelset about its axle [rad/s].
     pub spin: f64,
+    /// The inputs that vary in the model; the partials with respect to the others (constant
+    /// in the graph, so never asked for) are reported as zero and not computed.
+    pub varying: [bool; NIN],
 }
 
 impl WheelsetContactFn {
@@ -880,6 +883,40 @@ impl WheelsetContactFn {
 /// A small positive load [N] below which Y/Q is not meaningful (its denominator is clamped).
 const Q_SMALL: f64 = 1.0;
 
+impl WheelsetContactFn {
+    /// All inputs vary (the default of [`WheelsetContactFn::varying`]).
+    pub const ALL_VARY: [bool; NIN] = [true; NIN];
+
+    fn varying_count(&self) -> usize {
+        self.varying.iter().filter(|v| **v).count()
+    }
+
+    /// Outputs and partials with the gradient over the `N` ≥ varying inputs.
+    fn jacobian<const N: usize>(&self, xs: &[f64; NIN], out: &mut [f64], j: &mut [f64]) {
+        let mut slot = [None; NIN];
+        let mut n = 0;
+        for (i, s) in slot.iter_mut().enumerate() {
+            if self.varying[i] {
+                *s = Some(n);
+                n += 1;
+            }
+        }
+        let x: [Grad<N>; NIN] = std::array::from_fn(|i| match slot[i] {
+            Some(p) => Grad::seed(xs[i], p),
+            None => Grad::constant(xs[i]),
+        });
+        let mut o = [Grad::constant(0.0); NOUT];
+        self.outputs(&x, &mut o);
+        for (k, d) in o.iter().enumerate() {
+            out[k] = d.v;
+            let row = &mut j[k * NIN..(k + 1) * NIN];
+            for (i, s) in slot.iter().enumerate() {
+                row[i] = s.map_or(0.0, |p| d.d[p]);
+            }
+        }
+    }
+}
+
 impl ExternalFn for WheelsetContactFn {
     fn name(&self) -> &'static str {
         "wheelset_contact"
@@ -898,14 +935,13 @@ impl ExternalFn for WheelsetContactFn {
                 self.outputs(&xs, &mut o);
                 out.copy_from_slice(&o);
             }
-            Some(j) => {
-                let mut o = [Grad::constant(0.0); NOUT];
-                self.outputs(&std::array::from_fn(|i| Grad::seed(xs[i], i)), &mut o);
-                for (k, d) in o.iter().enumerate() {
-                    out[k] = d.v;
-                    j[k * NIN..(k + 1) * NIN].copy_from_slice(&d.d);
-                }
-            }
+            // the gradient over the varying inputs only: 7 of the 11 for a wheelset whose
+            // vertical follows the track
+            Some(j) => match self.varying_count() {
+                0..=7 => self.jacobian::<7>(&xs, out, j),
+                8 | 9 => self.jacobian::<9>(&xs, out, j),
+                _ => self.jacobian::<NIN>(&xs, out, j),
+            },
         }
     }
 }
@@ -977,6 +1013,7 @@ mod tests {
             normal_damping,
             speed: 30.0,
             spin: 30.0 / 0.445,
+            varying: WheelsetContactFn::ALL_VARY,
         }
     }
 
@@ -1017,6 +1054,24 @@ mod tests {
                     out[k],
                     value_only[k]
                 );
+            }
+            // with fewer varying inputs (the narrower gradient), the same partials
+            let mut narrow = kernel(elastic, damping);
+            for i in [input::X_DOT, input::PITCH_DOT, input::LOAD, input::Z] {
+                narrow.varying[i] = false;
+            }
+            let (mut out_n, mut jac_n) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
+            narrow.eval(&x, &mut out_n, Some(&mut jac_n));
+            for k in 0..NOUT {
+                assert_eq!(out_n[k], out[k], "output {k}");
+                for m in 0..NIN {
+                    let (a, b) = (jac_n[k * NIN + m], jac[k * NIN + m]);
+                    if narrow.varying[m] {
+                        assert!((a - b).abs() <= 1e-12 * b.abs(), "∂{k}/∂{m}: {a} vs {b}");
+                    } else {
+                        assert_eq!(a, 0.0);
+                    }
+                }
             }
             let n_left = out[wheel_output(0, "N")];
             assert!(n_left > 20e3, "loaded: {n_left}");
