@@ -893,25 +893,27 @@ impl WheelsetContactFn {
 
     /// Outputs and partials with the gradient over the `N` ≥ varying inputs.
     fn jacobian<const N: usize>(&self, xs: &[f64; NIN], out: &mut [f64], j: &mut [f64]) {
-        let mut slot = [None; NIN];
+        // the varying inputs, in order: input idx[p] is the gradient's component p
+        let mut idx = [0; N];
         let mut n = 0;
-        for (i, s) in slot.iter_mut().enumerate() {
-            if self.varying[i] {
-                *s = Some(n);
+        for (i, v) in self.varying.iter().enumerate() {
+            if *v {
+                idx[n] = i;
                 n += 1;
             }
         }
-        let x: [Grad<N>; NIN] = std::array::from_fn(|i| match slot[i] {
-            Some(p) => Grad::seed(xs[i], p),
-            None => Grad::constant(xs[i]),
-        });
+        let mut x: [Grad<N>; NIN] = xs.map(Grad::constant);
+        for (p, &i) in idx[..n].iter().enumerate() {
+            x[i] = Grad::seed(xs[i], p);
+        }
         let mut o = [Grad::constant(0.0); NOUT];
         self.outputs(&x, &mut o);
+        j.fill(0.0);
         for (k, d) in o.iter().enumerate() {
             out[k] = d.v;
             let row = &mut j[k * NIN..(k + 1) * NIN];
-            for (i, s) in slot.iter().enumerate() {
-                row[i] = s.map_or(0.0, |p| d.d[p]);
+            for (p, &i) in idx[..n].iter().enumerate() {
+                row[i] = d.d[p];
             }
         }
     }
