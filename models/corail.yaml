@@ -212,7 +212,7 @@ track:
 simulation:
   duration: 1750 / V       # s, the 1750 m section at 114 km/h (55.3 s)
   output_rate: 200
-  # BDF at rtol 1e-5: the analyses within 0.2 % of a BDF 1e-7 reference, ~45x faster than
+  # BDF at rtol 1e-5: the analyses within 0.2 % of a BDF 1e-7 reference, ~50x faster than
   # real time. Faster, less accurate (README, performance): --integrator gen-alpha --rtol 1e-3
   # --atol 1e-4, ~200x, PSD band power usually within 3 %, in about 1 run in 10 up to 11 %.
   integrator: bdf
