@@ -8,18 +8,10 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use engine::contact::conicity::{ConicityMethod, equivalent_conicity};
 use engine::contact::geometry::{ContactGeometry, ContactSetup};
-use engine::contact::profile::{RailProfile, WheelProfile};
 use engine::contact::table::{ContactTable, LateralGrid};
 
 fn setup(roll: bool) -> ContactSetup {
-    let mut s = ContactSetup::symmetric(
-        WheelProfile::s1002(),
-        RailProfile::rail_54e1(),
-        (1.0_f64 / 20.0).atan(),
-        1.435,
-        1.360,
-        0.445,
-    );
+    let mut s = ContactSetup::s1002_on_54e1_1in20();
     s.roll = roll;
     s
 }

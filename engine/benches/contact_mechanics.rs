@@ -108,18 +108,10 @@ fn bench_element(c: &mut Criterion) {
 fn bench_contact_kernel(c: &mut Criterion) {
     use engine::contact::element::TableColumns;
     use engine::contact::geometry::{ContactGeometry, ContactSetup};
-    use engine::contact::profile::{RailProfile, WheelProfile};
     use engine::contact::table::{ContactTable, LateralGrid};
     use engine::contact::wheelset_contact::{WheelsetContactFn, input, output};
     use engine::expr::ExternalFn;
-    let setup = ContactSetup::symmetric(
-        WheelProfile::s1002(),
-        RailProfile::rail_54e1(),
-        (1.0_f64 / 20.0).atan(),
-        1.435,
-        1.360,
-        0.445,
-    );
+    let setup = ContactSetup::s1002_on_54e1_1in20();
     let g = ContactGeometry::new(&setup).expect("geometry");
     let table = ContactTable::compute(&g, &LateralGrid::new(-0.01, 0.01, 0.0001).expect("grid"))
         .expect("table");

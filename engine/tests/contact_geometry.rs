@@ -483,14 +483,7 @@ const SEED_TABLE_2: [(f64, f64); 31] = [
 ];
 
 fn seed_conicity(roll: bool) -> Vec<f64> {
-    let mut setup = ContactSetup::symmetric(
-        WheelProfile::s1002(),
-        RailProfile::rail_54e1(),
-        (1.0_f64 / 20.0).atan(),
-        1.435,
-        1.360,
-        0.445,
-    );
+    let mut setup = ContactSetup::s1002_on_54e1_1in20();
     setup.roll = roll;
     let g = ContactGeometry::new(&setup).unwrap();
     let t = ContactTable::compute(&g, &LateralGrid::new(-0.015, 0.015, 1e-4).unwrap()).unwrap();

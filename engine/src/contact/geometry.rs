@@ -75,6 +75,19 @@ pub struct ContactSetup {
 pub const DEFAULT_TWO_POINT_GAP: f64 = 5e-5;
 
 impl ContactSetup {
+    /// The seed's pair (Touati et al. 2018, Tables 1–2): S1002 wheels of rolling radius
+    /// 0.445 m with flange backs 1360 mm apart, on 54E1 rails inclined 1:20, gauge 1435 mm.
+    pub fn s1002_on_54e1_1in20() -> Self {
+        Self::symmetric(
+            WheelProfile::s1002(),
+            RailProfile::rail_54e1(),
+            (1.0_f64 / 20.0).atan(),
+            1.435,
+            1.360,
+            0.445,
+        )
+    }
+
     /// The same wheel and rail on both sides, rails placed by gauge at 14 mm depth, with roll.
     pub fn symmetric(
         wheel: WheelProfile,
@@ -829,14 +842,7 @@ mod tests {
     use super::*;
 
     fn s1002_54e1(roll: bool) -> ContactGeometry {
-        let mut setup = ContactSetup::symmetric(
-            WheelProfile::s1002(),
-            RailProfile::rail_54e1(),
-            (1.0_f64 / 20.0).atan(),
-            1.435,
-            1.360,
-            0.445,
-        );
+        let mut setup = ContactSetup::s1002_on_54e1_1in20();
         setup.roll = roll;
         ContactGeometry::new(&setup).unwrap()
     }

@@ -623,17 +623,9 @@ fn parse_meta(text: &str) -> Vec<(String, String)> {
 mod tests {
     use super::*;
     use crate::contact::geometry::ContactSetup;
-    use crate::contact::profile::{RailProfile, WheelProfile};
 
     fn small_table() -> ContactTable {
-        let setup = ContactSetup::symmetric(
-            WheelProfile::s1002(),
-            RailProfile::rail_54e1(),
-            (1.0_f64 / 20.0).atan(),
-            1.435,
-            1.360,
-            0.445,
-        );
+        let setup = ContactSetup::s1002_on_54e1_1in20();
         let g = ContactGeometry::new(&setup).unwrap();
         ContactTable::compute(&g, &LateralGrid::new(-0.007, 0.007, 0.0005).unwrap()).unwrap()
     }

@@ -990,16 +990,8 @@ mod tests {
     fn kernel(elastic: bool, normal_damping: f64) -> WheelsetContactFn {
         use crate::contact::creep_force::CreepLaw;
         use crate::contact::geometry::{ContactGeometry, ContactSetup};
-        use crate::contact::profile::{RailProfile, WheelProfile};
         use crate::contact::table::{ContactTable, LateralGrid};
-        let setup = ContactSetup::symmetric(
-            WheelProfile::s1002(),
-            RailProfile::rail_54e1(),
-            (1.0_f64 / 20.0).atan(),
-            1.435,
-            1.360,
-            0.445,
-        );
+        let setup = ContactSetup::s1002_on_54e1_1in20();
         let g = ContactGeometry::new(&setup).unwrap();
         let table =
             ContactTable::compute(&g, &LateralGrid::new(-0.007, 0.007, 0.0005).unwrap()).unwrap();

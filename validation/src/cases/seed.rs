@@ -32,7 +32,6 @@
 
 use engine::contact::conicity::{ConicityMethod, en15302_tolerance, equivalent_conicity};
 use engine::contact::geometry::{ContactGeometry, ContactSetup};
-use engine::contact::profile::{RailProfile, WheelProfile};
 use engine::contact::table::{ContactTable, LateralGrid};
 use engine::diag::Error;
 
@@ -53,14 +52,7 @@ fn table2(roll: bool) -> Result<Outcome, Error> {
     let seed = t.column_named("tan_gamma_e")?;
     // Seed Table 1 and §2: S1002 on 54E1, rails 1:20, gauge 1435 mm, r0 = 0.445 m; flange-back
     // spacing 1360 mm (EN 13715 / the wheelset standard).
-    let mut setup = ContactSetup::symmetric(
-        WheelProfile::s1002(),
-        RailProfile::rail_54e1(),
-        (1.0_f64 / 20.0).atan(),
-        1.435,
-        1.360,
-        0.445,
-    );
+    let mut setup = ContactSetup::s1002_on_54e1_1in20();
     setup.roll = roll;
     let g = ContactGeometry::new(&setup)?;
     let table = ContactTable::compute(&g, &LateralGrid::new(-0.015, 0.015, 1e-4)?)?;
