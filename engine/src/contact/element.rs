@@ -194,7 +194,8 @@ impl ColumnTable {
     }
 }
 
-/// Columns of a contact table shared by the wheel–rail elements that use it.
+/// Columns of a contact table shared by the wheel–rail elements that use it. All columns share
+/// one grid (the wheelset contact locates the lateral displacement once for all of them).
 #[derive(Debug, Clone)]
 pub struct TableColumns {
     pub roll: Arc<ColumnTable>,
