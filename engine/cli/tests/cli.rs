@@ -26,6 +26,20 @@ fn equations_prints_the_assembled_equations_and_jacobian_size() {
 }
 
 #[test]
+fn equations_name_the_wheelset_contact_outputs() {
+    let o = engine(&["equations", "models/examples/wheelset.yaml"]);
+    assert!(o.status.success());
+    let out = text(&o.stdout);
+    // the lateral equation is the contact's generalised lateral force over the mass
+    let lateral = out
+        .lines()
+        .find(|l| l.contains("d²/dt² ws.y ="))
+        .expect("lateral equation");
+    assert!(lateral.contains("wheelset_contact.F_y(ws.y, "), "{lateral}");
+    assert!(out.contains("wheelset_contact.M_yaw("), "{out}");
+}
+
+#[test]
 fn run_writes_channels_and_summary() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("qc");

@@ -923,6 +923,39 @@ impl ExternalFn for WheelsetContactFn {
     fn name(&self) -> &'static str {
         "wheelset_contact"
     }
+    fn output_name(&self, k: usize) -> Option<String> {
+        const GENERALISED: [&str; 6] = ["F_x", "F_y", "F_z", "M_roll", "M_pitch", "M_yaw"];
+        let per = WHEEL_QUANTITIES.len();
+        Some(match k {
+            k if k < output::WHEEL => GENERALISED[k].to_string(),
+            k if k < output::SUM_Y => {
+                let w = (k - output::WHEEL) / per;
+                let q = WHEEL_QUANTITIES[(k - output::WHEEL) % per].0;
+                format!("{}.{q}", ["left", "right"][w])
+            }
+            output::SUM_Y => "sum_Y".into(),
+            output::ROLL_TABLE => "roll_table".into(),
+            output::Z_TABLE => "z_table".into(),
+            k if k < NOUT => format!("K_H.{}", ["left", "right"][k - output::HERTZ_CONSTANT]),
+            _ => return None,
+        })
+    }
+    fn input_name(&self, k: usize) -> Option<String> {
+        const NAMES: [&str; NIN] = [
+            "y",
+            "z",
+            "roll",
+            "yaw",
+            "y_dot",
+            "z_dot",
+            "roll_dot",
+            "x_dot",
+            "pitch_dot",
+            "yaw_dot",
+            "load",
+        ];
+        NAMES.get(k).map(ToString::to_string)
+    }
     fn n_in(&self) -> usize {
         NIN
     }
@@ -1089,5 +1122,18 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn every_output_and_input_has_its_own_name() {
+        let f = kernel(false, 0.0);
+        let names: Vec<String> = (0..NOUT).map(|k| f.output_name(k).unwrap()).collect();
+        let unique: std::collections::HashSet<&String> = names.iter().collect();
+        assert_eq!(unique.len(), NOUT, "{names:?}");
+        assert_eq!(names[wheel_output(1, "YQ")], "right.YQ");
+        assert_eq!(names[output::HERTZ_CONSTANT + 1], "K_H.right");
+        assert!(f.output_name(NOUT).is_none());
+        assert_eq!(f.input_name(input::LOAD).as_deref(), Some("load"));
+        assert!(f.input_name(NIN).is_none());
     }
 }

@@ -121,6 +121,14 @@ pub trait ExternalFn: Send + Sync + fmt::Debug {
     fn n_out(&self) -> usize;
     /// Evaluate outputs, and if `jac` is given the partials, row-major `n_out × n_in`.
     fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>);
+    /// A name for output `k`, for printed equations (else its index).
+    fn output_name(&self, _k: usize) -> Option<String> {
+        None
+    }
+    /// A name for input `k`, for printed partial derivatives (else `x` and its index).
+    fn input_name(&self, _k: usize) -> Option<String> {
+        None
+    }
 }
 
 /// A node of the graph.

@@ -139,14 +139,21 @@ impl<'a> Printer<'a> {
             Node::CallOut(c, o) => {
                 let site = g.call(c).clone();
                 let args: Vec<String> = site.args.iter().map(|a| self.expr(*a, false)).collect();
-                format!("{}[{o}]({})", g.func(site.func).name(), args.join(", "))
+                let f = g.func(site.func);
+                format!(
+                    "{}({})",
+                    output_label(f.as_ref(), o as usize),
+                    args.join(", ")
+                )
             }
             Node::CallDeriv(c, o, w) => {
                 let site = g.call(c).clone();
                 let args: Vec<String> = site.args.iter().map(|a| self.expr(*a, false)).collect();
+                let f = g.func(site.func);
+                let wrt = f.input_name(w as usize).unwrap_or_else(|| format!("x{w}"));
                 format!(
-                    "∂{}[{o}]/∂x{w}({})",
-                    g.func(site.func).name(),
+                    "∂{}/∂{wrt}({})",
+                    output_label(f.as_ref(), o as usize),
                     args.join(", ")
                 )
             }
@@ -226,6 +233,14 @@ pub fn print_equations(
         let _ = writeln!(s, "  {name} = {b}");
     }
     s
+}
+
+/// `name.output` when the function names its outputs, else `name[k]`.
+fn output_label(f: &dyn super::ExternalFn, k: usize) -> String {
+    match f.output_name(k) {
+        Some(o) => format!("{}.{o}", f.name()),
+        None => format!("{}[{k}]", f.name()),
+    }
 }
 
 #[cfg(test)]
