@@ -231,13 +231,13 @@ impl ExternalFn for QuasiStaticNormalFn {
 /// `creep_scale` before the law sees them (a factor on every creep coefficient of the linear
 /// and saturated-linear laws).
 #[derive(Debug)]
-struct CreepFn {
-    mechanics: Arc<ContactMechanics>,
+struct CreepFn<'a> {
+    mechanics: &'a ContactMechanics,
     friction: f64,
     creep_scale: f64,
 }
 
-impl CreepFn {
+impl CreepFn<'_> {
     fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 7]) -> [D; 5] {
         if !(x[0].re() > 0.0) {
             // no load: no ellipse and no creep forces (Hertz's contact "none")
@@ -259,7 +259,7 @@ impl CreepFn {
     }
 }
 
-impl ExternalFn for CreepFn {
+impl ExternalFn for CreepFn<'_> {
     fn name(&self) -> &'static str {
         "creep_forces"
     }
@@ -289,13 +289,13 @@ impl ExternalFn for CreepFn {
 /// load); the creep law gets the tabulated coefficients. No spin moment: such a table has no
 /// C33 (DYTSI leaves the spin moment out, `WheelSetComponent::SHE`).
 #[derive(Debug)]
-struct TabulatedCreepFn {
-    mechanics: Arc<ContactMechanics>,
+struct TabulatedCreepFn<'a> {
+    mechanics: &'a ContactMechanics,
     friction: f64,
     creep_scale: f64,
 }
 
-impl TabulatedCreepFn {
+impl TabulatedCreepFn<'_> {
     fn forces<D: num_dual::DualNum<Primitive = f64> + Copy>(&self, x: [D; 10]) -> [D; 5] {
         let zero = D::zero();
         if x[0].re() <= 0.0 || x[1].re() <= 0.0 {
@@ -324,7 +324,7 @@ impl TabulatedCreepFn {
     }
 }
 
-impl ExternalFn for TabulatedCreepFn {
+impl ExternalFn for TabulatedCreepFn<'_> {
     fn name(&self) -> &'static str {
         "creep_forces_tabulated"
     }
@@ -795,12 +795,12 @@ impl WheelsetContactFn {
         let mut force = [zero; 6];
         let mut fy_sum = zero;
         let tab_creep = TabulatedCreepFn {
-            mechanics: Arc::clone(&self.mechanics),
+            mechanics: &self.mechanics,
             friction: self.friction,
             creep_scale: self.creep_scale,
         };
         let creep = CreepFn {
-            mechanics: Arc::clone(&self.mechanics),
+            mechanics: &self.mechanics,
             friction: self.friction,
             creep_scale: self.creep_scale,
         };
