@@ -151,6 +151,12 @@ impl QuasiStaticNormalFn {
                 lo = x;
             }
             let newton = if df > 0.0 { x - f / df } else { f64::NAN };
+            if newton > lo && newton < hi && f.abs() <= 1e-7 * q {
+                // Newton's next residual is f''f²/(2f'²) ≈ f²/(6Q) for this residual
+                // (N ∝ δ^{3/2}): below 2e-15 Q, inside the tolerance without evaluating it
+                x = newton;
+                break;
+            }
             x = if newton > lo && newton < hi {
                 newton
             } else {
@@ -1135,5 +1141,24 @@ mod tests {
         assert!(f.output_name(NOUT).is_none());
         assert_eq!(f.input_name(input::LOAD).as_deref(), Some("load"));
         assert!(f.input_name(NIN).is_none());
+    }
+
+    #[test]
+    fn quasi_static_loads_carry_the_load_to_the_solver_tolerance() {
+        // from equal offsets to one wheel nearly unloaded: the common approach here is about
+        // (Q/ΣcK)^{2/3} ≈ 85 µm, the offsets up to ±80 µm around it
+        let f = QuasiStaticNormalFn;
+        for k in 0..=40 {
+            let spread = 2e-6 * f64::from(k);
+            let x = [110e3, spread, -spread, 9e10, 8e10, 0.999, 0.998];
+            let mut out = [0.0; 2];
+            f.eval(&x, &mut out, None);
+            let total = x[5] * out[0] + x[6] * out[1];
+            assert!(
+                (total - x[0]).abs() <= 2e-13 * x[0],
+                "offsets ±{spread}: {total} for {}",
+                x[0]
+            );
+        }
     }
 }
