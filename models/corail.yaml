@@ -212,12 +212,18 @@ track:
 simulation:
   duration: 1750 / V       # s, the 1750 m section at 114 km/h (55.3 s)
   output_rate: 200
-  # BDF at rtol 1e-5: the analyses within 0.2 % of a BDF 1e-7 reference, ~50x faster than
-  # real time. Faster, less accurate (README, performance): --integrator gen-alpha --rtol 1e-3
-  # --atol 1e-4, ~200x, PSD band power usually within 3 %, in about 1 run in 10 up to 11 %.
-  integrator: bdf
-  rtol: 1e-5
-  atol: 1e-6               # 1 µm, 1 µrad: below what the analyses resolve
+  # DOPRI5 (explicit) at rtol 1e-4: its analyses as close to a BDF rtol-1e-7 reference as
+  # BDF's at rtol 1e-5 (PSD band power within 0.9 % in each of 19 runs, W_z 0.02 %, N_MV
+  # 0.2 %; README, performance), ~85x faster than real time against BDF's ~48x. The model is
+  # only mildly stiff (spectral radius ~1.1e3 1/s: the wheelset roll modes on the contact
+  # stiffness, 170-180 Hz), so the explicit steps (~26 700) are few; BDF, whose steps these
+  # modes limit at any tolerance, needs ~80 000. Stiffer variants of this model (flange
+  # running, stiffer contact) may be faster with --integrator bdf --rtol 1e-5 --atol 1e-6.
+  # Faster, less accurate: --integrator gen-alpha --rtol 1e-3 --atol 1e-4, ~230x, PSD band
+  # power usually within 3 %, in about 1 run in 10 up to 9 %.
+  integrator: dopri5
+  rtol: 1e-4
+  atol: 1e-5               # 10 µm, 10 µrad (the accuracy of the analyses above is measured)
 
 # Post-processing (engine::analysis; processing choices documented there and in report.md).
 analysis:
