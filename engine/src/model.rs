@@ -177,6 +177,7 @@ impl Model {
     pub fn data(&self) -> Data {
         Data {
             rhs: self.rhs_tape.buffer(),
+            rhs_at: (f64::NAN, Vec::new()),
             jac: self.jac_tape.buffer(),
             channels: self.channel_tape.buffer(),
             energy: self.energy_tape.buffer(),
@@ -189,6 +190,11 @@ impl Model {
     /// Evaluate the right-hand side.
     pub fn eval_rhs(&self, data: &mut Data, t: f64, y: &[f64], dydt: &mut [f64]) {
         self.rhs_tape.eval(&mut data.rhs, y, t, dydt);
+        if !self.events.is_empty() {
+            data.rhs_at.0 = t;
+            data.rhs_at.1.clear();
+            data.rhs_at.1.extend_from_slice(y);
+        }
     }
 
     /// Evaluate the Jacobian values in pattern order.
@@ -207,7 +213,21 @@ impl Model {
             return None;
         }
         let mut vals = std::mem::take(&mut data.event_values);
-        self.event_tape.eval(&mut data.events, y, t, &mut vals);
+        // bit for bit the state of the last right-hand side (the FSAL stage of an explicit
+        // step): its tape computed the event functions too
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let (t_rhs, y_rhs) = &data.rhs_at;
+        if same(*t_rhs, t)
+            && y_rhs.len() == y.len()
+            && y_rhs.iter().zip(y).all(|(a, b)| same(*a, *b))
+        {
+            let n = self.nstates();
+            for (k, v) in vals.iter_mut().enumerate() {
+                *v = self.rhs_tape.output(&data.rhs, n + k);
+            }
+        } else {
+            self.event_tape.eval(&mut data.events, y, t, &mut vals);
+        }
         let hit = vals.iter().position(|v| *v > 0.0).map(|k| (k, vals[k]));
         data.event_values = vals;
         hit
@@ -230,10 +250,54 @@ impl Model {
 #[derive(Debug, Clone)]
 pub struct Data {
     rhs: TapeBuffer,
+    /// The time and state of the last right-hand side evaluation, whose tape buffer then
+    /// holds the event functions at that state too.
+    rhs_at: (f64, Vec<f64>),
     jac: TapeBuffer,
     channels: TapeBuffer,
     energy: TapeBuffer,
     events: TapeBuffer,
     event_values: Vec<f64>,
     guesses: TapeBuffer,
+}
+
+#[cfg(test)]
+mod tests {
+    /// The event functions read from the right-hand side's tape at its state are those the
+    /// event tape computes; at any other state the event tape is evaluated.
+    #[test]
+    fn events_from_the_right_hand_side_equal_the_event_tape() {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../models/examples/wheelset.yaml");
+        let spec = crate::load::load_model(&p).expect("model loads");
+        let m = crate::compile::compile(&spec).expect("model compiles");
+        assert!(
+            !m.events.is_empty(),
+            "the wheelset has derailment and lift-off events"
+        );
+        let mut y = crate::simulate::static_equilibrium(&m)
+            .expect("equilibrium")
+            .state;
+        y[0] += 0.003;
+        y[m.ndof()] = 0.02;
+        let t = 0.37;
+        let mut f = vec![0.0; m.nstates()];
+
+        let mut fresh = m.data();
+        m.triggered_event(&mut fresh, t, &y);
+        let from_event_tape = fresh.event_values.clone();
+
+        let mut data = m.data();
+        m.eval_rhs(&mut data, t, &y, &mut f);
+        m.triggered_event(&mut data, t, &y);
+        assert_eq!(data.event_values, from_event_tape);
+        // another state than the last right-hand side's: the event tape, not stale values
+        let mut y2 = y.clone();
+        y2[0] += 1e-3;
+        m.triggered_event(&mut data, t, &y2);
+        let mut fresh2 = m.data();
+        m.triggered_event(&mut fresh2, t, &y2);
+        assert_eq!(data.event_values, fresh2.event_values);
+        assert_ne!(data.event_values, from_event_tape);
+    }
 }

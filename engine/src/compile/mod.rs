@@ -296,12 +296,16 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
     let settings = build_settings(spec, &scopes)?;
     let initial = build_initial(spec, &scopes, &bodies, ndof, &body_ids)?;
 
-    let rhs_tape = Tape::new(&g, &rhs);
+    let event_nodes: Vec<NodeId> = events.iter().map(|e| e.node).collect();
+    // The right-hand side also yields the event functions (after the derivatives): they share
+    // most of its work (the contact), and an integrator whose last stage is the accepted state
+    // (DOPRI5's FSAL) then checks the events without evaluating them again (`Model::eval_rhs`).
+    let rhs_outputs: Vec<NodeId> = rhs.iter().chain(&event_nodes).copied().collect();
+    let rhs_tape = Tape::new(&g, &rhs_outputs);
     let jac_tape = Tape::new(&g, &jac_nodes);
     let channel_nodes: Vec<NodeId> = channels.iter().map(|c| c.node).collect();
     let channel_tape = Tape::new(&g, &channel_nodes);
     let energy_tape = Tape::new(&g, &[kinetic, potential, absorbed_power]);
-    let event_nodes: Vec<NodeId> = events.iter().map(|e| e.node).collect();
     let event_tape = Tape::new(&g, &event_nodes);
     let guess_nodes: Vec<NodeId> = guesses.iter().map(|(_, n)| *n).collect();
     let guess_tape = Tape::new(&g, &guess_nodes);
