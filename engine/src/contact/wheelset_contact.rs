@@ -4,11 +4,12 @@
 //! The wheel–rail element ([`super::element`]) builds the kinematics relative to the track
 //! and the vertical load in the expression graph, and gets from this function the
 //! generalised contact forces on the wheelset and every contact quantity it reports. The
-//! function evaluates natively what would otherwise be some 300 interpreted graph
-//! instructions per wheelset, and supplies its Jacobian block exactly: forward-mode dual
-//! numbers over its 11 inputs for the arithmetic, with the costly parts — Hertz's elliptic
-//! integrals, the quasi-static loads' Newton solve, the creep law — evaluated on their own
-//! few inputs and chained in ([`KernelScalar::lift`]).
+//! function evaluates natively what would otherwise be interpreted graph instructions (about
+//! 80 per wheelset in the right-hand side, 490 in the Jacobian), and supplies its Jacobian
+//! block exactly: a forward-mode gradient ([`Grad`]) over those of its 11 inputs that vary in
+//! the model, for the arithmetic, with the costly parts — Hertz's elliptic integrals, the
+//! quasi-static loads' Newton solve, the creep law — differentiated on their own few inputs
+//! and chained in ([`KernelScalar::lift`]).
 //!
 //! The formulation is the element's (see its module documentation and NOTATION.md,
 //! "Wheel–rail contact element").
@@ -639,26 +640,33 @@ fn call<D: KernelScalar, const K: usize, const M: usize>(
     }
 }
 
-/// A contact-table column at the lateral displacement `y` (segment `k`, local `t`).
+/// A quantity of a contact-table column at the lateral displacement `y` (segment `k`, local
+/// `t`): its value (`TableKind::Value`) or slope (`TableKind::D1`); with derivatives, lifted
+/// with the next derivative of the column.
 #[inline]
-fn column<D: KernelScalar>(c: &ColumnTable, (k, t): (usize, f64), y: D) -> D {
-    let v = c.eval_in(k, t, TableKind::Value);
+fn column_at<D: KernelScalar>(c: &ColumnTable, (k, t): (usize, f64), kind: TableKind, y: D) -> D {
+    let v = c.eval_in(k, t, kind);
     if D::DERIVATIVES {
-        D::lift(v, &[c.eval_in(k, t, TableKind::D1)], &[y])
+        let next = match kind {
+            TableKind::Value => TableKind::D1,
+            _ => TableKind::D2,
+        };
+        D::lift(v, &[c.eval_in(k, t, next)], &[y])
     } else {
         D::constant(v)
     }
 }
 
-/// The slope of a contact-table column at `y` (with derivatives: its own slope, D2).
+/// A contact-table column's value at `y`.
 #[inline]
-fn column_slope<D: KernelScalar>(c: &ColumnTable, (k, t): (usize, f64), y: D) -> D {
-    let v = c.eval_in(k, t, TableKind::D1);
-    if D::DERIVATIVES {
-        D::lift(v, &[c.eval_in(k, t, TableKind::D2)], &[y])
-    } else {
-        D::constant(v)
-    }
+fn column<D: KernelScalar>(c: &ColumnTable, at: (usize, f64), y: D) -> D {
+    column_at(c, at, TableKind::Value, y)
+}
+
+/// A contact-table column's slope at `y`.
+#[inline]
+fn column_slope<D: KernelScalar>(c: &ColumnTable, at: (usize, f64), y: D) -> D {
+    column_at(c, at, TableKind::D1, y)
 }
 
 /// The contact of one wheelset with its rails (inputs [`input`], outputs [`output`]).
