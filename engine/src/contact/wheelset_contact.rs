@@ -898,9 +898,6 @@ impl WheelsetContactFn {
 const Q_SMALL: f64 = 1.0;
 
 impl WheelsetContactFn {
-    /// All inputs vary (the default of [`WheelsetContactFn::varying`]).
-    pub const ALL_VARY: [bool; NIN] = [true; NIN];
-
     fn varying_count(&self) -> usize {
         self.varying.iter().filter(|v| **v).count()
     }
@@ -1054,7 +1051,7 @@ mod tests {
             normal_damping,
             speed: 30.0,
             spin: 30.0 / 0.445,
-            varying: WheelsetContactFn::ALL_VARY,
+            varying: [true; NIN],
         }
     }
 
