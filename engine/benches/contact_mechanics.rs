@@ -154,6 +154,14 @@ fn bench_contact_kernel(c: &mut Criterion) {
     c.bench_function("wheelset_contact two wheels, with jacobian", |b| {
         b.iter(|| f.eval(black_box(&x), &mut out, Some(&mut jac)));
     });
+    // the rows a model's Jacobian reads: those of the generalised forces
+    let rows: Vec<bool> = (0..output::COUNT).map(|k| k < output::WHEEL).collect();
+    c.bench_function(
+        "wheelset_contact two wheels, with the forces' jacobian",
+        |b| {
+            b.iter(|| f.eval_rows(black_box(&x), &mut out, &mut jac, &rows));
+        },
+    );
 }
 
 criterion_group!(benches, bench, bench_element, bench_contact_kernel);

@@ -329,7 +329,9 @@ impl RsgeoTable {
                 c22: cols("c22", per_wheel(&|_, j, _| self.c22[j])),
                 c23: cols("c23", per_wheel(&|_, j, _| self.c23[j])),
             }),
+            packed: std::sync::Arc::default(),
         }
+        .with_packed()
     }
 }
 

@@ -215,6 +215,118 @@ pub struct TableColumns {
     /// constant, the ellipse and Kalker's coefficients come from these columns instead of
     /// Hertz and Kalker from the curvatures (which such a table does not have).
     pub tabulated: Option<TabulatedColumns>,
+    /// The geometry columns' cubics, segment by segment ([`TableColumns::packed_at`]).
+    pub packed: Arc<PackedColumns>,
+}
+
+/// The geometry columns of a table in [`PACKED_ORDER`], as the polynomial coefficients of
+/// each segment's cubic, `[c0, c1, c2, c3]` in the local t ∈ [0, 1], all columns of a segment
+/// side by side: the wheelset contact reads one block of memory and evaluates each column by
+/// Horner's rule instead of the Hermite basis.
+#[derive(Debug, Clone, Default)]
+pub struct PackedColumns {
+    coef: Vec<[f64; 4]>,
+    dy: f64,
+}
+
+/// How many columns [`PackedColumns`] holds: the roll and height of the wheelset, then per
+/// wheel (left, right) the rolling radius, contact angle, contact position, and the rolling
+/// and lateral relative curvatures.
+pub const PACKED: usize = 12;
+
+/// Index of wheel `i`'s first column in [`PackedColumns`]; its columns follow in the order
+/// radius, gamma, y_contact, curvature_rolling, curvature_lateral.
+pub const fn packed_wheel(i: usize) -> usize {
+    2 + 5 * i
+}
+
+impl PackedColumns {
+    fn new(cols: [&ColumnTable; PACKED]) -> Self {
+        let n = cols[0].values.len();
+        let dy = cols[0].dy;
+        let mut coef = Vec::with_capacity(n.saturating_sub(1) * PACKED);
+        for k in 0..n.saturating_sub(1) {
+            for c in &cols {
+                // the Hermite cubic in the monomial basis
+                let (p0, p1) = (c.values[k], c.values[k + 1]);
+                let (m0, m1) = (c.slopes[k] * dy, c.slopes[k + 1] * dy);
+                coef.push([
+                    p0,
+                    m0,
+                    3.0 * (p1 - p0) - 2.0 * m0 - m1,
+                    2.0 * (p0 - p1) + m0 + m1,
+                ]);
+            }
+        }
+        Self { coef, dy }
+    }
+}
+
+impl TableColumns {
+    /// The columns [`PackedColumns`] holds, in its order.
+    fn packed_order(&self) -> [&ColumnTable; PACKED] {
+        let w = |i: usize| {
+            [
+                &*self.radius[i],
+                &*self.gamma[i],
+                &*self.y_contact[i],
+                &*self.curvature_rolling[i],
+                &*self.curvature_lateral[i],
+            ]
+        };
+        let [l, r] = [w(0), w(1)];
+        [
+            &*self.roll,
+            &*self.z,
+            l[0],
+            l[1],
+            l[2],
+            l[3],
+            l[4],
+            r[0],
+            r[1],
+            r[2],
+            r[3],
+            r[4],
+        ]
+    }
+
+    pub(super) fn with_packed(mut self) -> Self {
+        self.packed = Arc::new(PackedColumns::new(self.packed_order()));
+        self
+    }
+
+    /// The packed columns' values and, with `SLOPES`, their slopes (else 0) at segment `k`,
+    /// local `t` (as `ColumnTable::segment` locates them); beyond the table's ends, the columns' linear
+    /// extrapolation.
+    #[inline]
+    pub fn packed_at<const SLOPES: bool>(&self, (k, t): (usize, f64)) -> [(f64, f64); PACKED] {
+        let p = &self.packed;
+        match p.coef.get(k * PACKED..(k + 1) * PACKED) {
+            Some(seg) if (0.0..=1.0).contains(&t) => {
+                let inv = 1.0 / p.dy;
+                std::array::from_fn(|c| {
+                    let [c0, c1, c2, c3] = seg[c];
+                    let v = ((c3 * t + c2) * t + c1) * t + c0;
+                    let d = if SLOPES {
+                        ((3.0 * c3 * t + 2.0 * c2) * t + c1) * inv
+                    } else {
+                        0.0
+                    };
+                    (v, d)
+                })
+            }
+            _ => self.packed_order().map(|c| {
+                let v = c.eval_in(k, t, TableKind::Value);
+                let d = if SLOPES {
+                    c.eval_in(k, t, TableKind::D1)
+                } else {
+                    0.0
+                };
+                (v, d)
+            }),
+        }
+    }
 }
 
 /// Per-wheel contact mechanics of a precomputed table (`[left, right]`), at the tabulated
@@ -274,7 +386,9 @@ impl TableColumns {
             max_gamma,
             nominal_radius: t.info.radius,
             tabulated: None,
+            packed: Arc::default(),
         }
+        .with_packed()
     }
 }
 
@@ -581,5 +695,37 @@ mod tests {
         assert!((d_left - d_right).abs() < 1e-6);
         let s_end = t.eval(2.0, TableKind::D1);
         assert!((t.eval(2.5, TableKind::Value) - (30.0 + 0.5 * s_end)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn packed_columns_equal_the_columns() {
+        use crate::contact::geometry::{ContactGeometry, ContactSetup};
+        use crate::contact::table::LateralGrid;
+        let g = ContactGeometry::new(&ContactSetup::s1002_on_54e1_1in20()).unwrap();
+        let table =
+            ContactTable::compute(&g, &LateralGrid::new(-0.008, 0.008, 0.0005).unwrap()).unwrap();
+        let c = TableColumns::new(&table);
+        let order = c.packed_order();
+        // inside, on the nodes and beyond both ends
+        for i in -130..=130 {
+            let y = 1e-4 * f64::from(i) + 1.3e-6;
+            let at = c.roll.segment(y);
+            let (with, without) = (c.packed_at::<true>(at), c.packed_at::<false>(at));
+            for (k, col) in order.iter().enumerate() {
+                let (v, d) = (col.eval(y, TableKind::Value), col.eval(y, TableKind::D1));
+                let scale = v.abs().max(d.abs() * 1e-3).max(1e-300);
+                assert!(
+                    (with[k].0 - v).abs() <= 1e-13 * scale,
+                    "{} at {y}",
+                    col.name
+                );
+                assert!(
+                    (with[k].1 - d).abs() <= 1e-10 * scale / 1e-3,
+                    "{} at {y}",
+                    col.name
+                );
+                assert_eq!((without[k].0, without[k].1), (with[k].0, 0.0));
+            }
+        }
     }
 }

@@ -6,13 +6,22 @@
 //! generalised contact forces on the wheelset and every contact quantity it reports. The
 //! function evaluates natively what would otherwise be interpreted graph instructions (about
 //! 80 per wheelset in the right-hand side, 490 in the Jacobian), and supplies its Jacobian
-//! block exactly: a forward-mode gradient ([`Grad`]) over those of its 11 inputs that vary in
-//! the model, for the arithmetic, with the costly parts — Hertz's elliptic integrals, the
-//! quasi-static loads' Newton solve, the creep law — differentiated on their own few inputs
-//! and chained in ([`KernelScalar::lift`]).
+//! block exactly. Two kernels compute it:
+//! - `hand_derived`, for profile-based Hertz contact without normal damping and Kalker's
+//!   linear law, saturated or not (most models): partials derived by hand, following which
+//!   inputs each quantity depends on, and only the rows the model's Jacobian reads
+//!   ([`ExternalFn::eval_rows`]);
+//! - the generic [`WheelsetContactFn::outputs`], for every configuration (precomputed
+//!   mechanics tables, normal damping, FASTSIM, Polach): a forward-mode gradient ([`Grad`])
+//!   over those of its 11 inputs that vary in the model, for the arithmetic, with the costly
+//!   parts — Hertz's elliptic integrals, the quasi-static loads' Newton solve, the creep law —
+//!   differentiated on their own few inputs and chained in ([`KernelScalar::lift`]). A test
+//!   checks that both give the same values and partials.
 //!
 //! The formulation is the element's (see its module documentation and NOTATION.md,
 //! "Wheel–rail contact element").
+
+mod hand_derived;
 
 use std::sync::Arc;
 
@@ -102,6 +111,23 @@ fn pow23(u: f64) -> f64 {
     c * c
 }
 
+/// ∛u for finite u > 0 to about 1e-14 relative, enough for the quasi-static solve's starting
+/// point: the exponent divided by three in the bit pattern (within about 3 %) and two Halley
+/// steps, each cubing the error. A few times cheaper than `f64::cbrt`, which is a software
+/// routine here; other u go to it.
+#[inline]
+fn cbrt_fast(u: f64) -> f64 {
+    if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&u) {
+        return u.cbrt();
+    }
+    let mut x = f64::from_bits(u.to_bits() / 3 + 0x2A9F_7893_782D_A1CE);
+    for _ in 0..2 {
+        let x3 = x * x * x;
+        x *= (x3 + 2.0 * u) / (2.0 * x3 + u);
+    }
+    x
+}
+
 /// Normal loads of a wheelset whose vertical is prescribed: inputs
 /// [Q, Δ_L, Δ_R, K_L, K_R, c_L, c_R], outputs [N_L, N_R], with N_i = K_i max(δ0 + Δ_i, 0)^{3/2}
 /// and the common approach δ0 solving Σ c_i N_i = Q (c_i = cos γ_i).
@@ -134,7 +160,10 @@ impl QuasiStaticNormalFn {
         // Σ w_i (s + e_i)^{3/2} = W s^{3/2} + (3/8) s^{-1/2} Σ w_i e_i² + O(e³), so
         // s ≈ s0 − Σ w_i e_i² / (4 W s0), s0 = (Q/W)^{2/3}: a residual of third order.
         let mean = (w[0] * d[0] + w[1] * d[1]) / ck;
-        let s0 = pow23(q / ck);
+        let s0 = {
+            let c = cbrt_fast(q / ck);
+            c * c
+        };
         let spread = w[0] * (d[0] - mean).powi(2) + w[1] * (d[1] - mean).powi(2);
         let mut x = s0 - spread / (4.0 * ck * s0) - mean;
         if !(x > lo) {
@@ -185,50 +214,56 @@ impl ExternalFn for QuasiStaticNormalFn {
         2
     }
     fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
+        let x: [f64; 7] = std::array::from_fn(|i| x[i]);
+        let (n, _) = Self::evaluate(&x, jac);
+        out.copy_from_slice(&n);
+    }
+}
+
+impl QuasiStaticNormalFn {
+    /// The loads [N_L, N_R] and the approaches u_i = max(δ0 + Δ_i, 0) that give them
+    /// (N_i = K_i u_i^{3/2}); with `jac` the loads' partials, row-major 2 × 7.
+    fn evaluate(x: &[f64; 7], jac: Option<&mut [f64]>) -> ([f64; 2], [f64; 2]) {
         let q = x[0];
         let d = [x[1], x[2]];
         let k = [x[3], x[4]];
         let c = [x[5], x[6]];
         if !(q > 0.0) {
             // no load to carry: the wheelset lifts off (an event stops the run)
-            out.fill(0.0);
             if let Some(j) = jac {
                 j.fill(0.0);
             }
-            return;
+            return ([0.0; 2], [0.0; 2]);
         }
         let d0 = Self::solve(q, d, k, c);
         let u = [(d0 + d[0]).max(0.0), (d0 + d[1]).max(0.0)];
-        for i in 0..2 {
-            out[i] = k[i] * pow15(u[i]);
-        }
-        let Some(j) = jac else { return };
+        let su = [u[0].sqrt(), u[1].sqrt()];
+        let u15 = [u[0] * su[0], u[1] * su[1]]; // pow15
+        let n = [k[0] * u15[0], k[1] * u15[1]];
+        let Some(j) = jac else { return (n, u) };
         // implicit function theorem on f(δ0, x) = Σ c_i K_i u_i^{3/2} − Q = 0
-        let s = [1.5 * k[0] * u[0].sqrt(), 1.5 * k[1] * u[1].sqrt()]; // ∂N_i/∂δ0
+        let s = [1.5 * k[0] * su[0], 1.5 * k[1] * su[1]]; // ∂N_i/∂δ0
         let df_dd0 = c[0] * s[0] + c[1] * s[1];
         // ∂f/∂x for x = [Q, Δ_L, Δ_R, K_L, K_R, c_L, c_R]
         let df = [
             -1.0,
             c[0] * s[0],
             c[1] * s[1],
-            c[0] * pow15(u[0]),
-            c[1] * pow15(u[1]),
-            out[0],
-            out[1],
+            c[0] * u15[0],
+            c[1] * u15[1],
+            n[0],
+            n[1],
         ];
+        let inv = if df_dd0 > 0.0 { 1.0 / df_dd0 } else { 0.0 };
+        let dd0 = df.map(|v| -v * inv);
         for i in 0..2 {
             for m in 0..7 {
-                let dd0 = if df_dd0 > 0.0 { -df[m] / df_dd0 } else { 0.0 };
-                let mut v = s[i] * dd0;
-                if m == 1 + i {
-                    v += s[i];
-                }
-                if m == 3 + i {
-                    v += pow15(u[i]);
-                }
-                j[i * 7 + m] = v;
+                j[i * 7 + m] = s[i] * dd0[m];
             }
+            j[i * 7 + 1 + i] += s[i];
+            j[i * 7 + 3 + i] += u15[i];
         }
+        (n, u)
     }
 }
 
@@ -687,7 +722,8 @@ pub struct WheelsetContactFn {
     /// Spin of the wheelset about its axle [rad/s].
     pub spin: f64,
     /// The inputs that vary in the model; the partials with respect to the others (constant
-    /// in the graph, so never asked for) are reported as zero and not computed.
+    /// in the graph, so never asked for) are reported as zero and not computed (the rows of
+    /// partials are only as wide as the varying inputs).
     pub varying: [bool; NIN],
 }
 
@@ -975,18 +1011,54 @@ impl ExternalFn for WheelsetContactFn {
     }
     fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>) {
         let xs: [f64; NIN] = std::array::from_fn(|i| x[i]);
+        if self.has_hand_derived() {
+            match jac {
+                None => self.hand_derived::<false, 1>(&xs, out, &mut [], false),
+                Some(j) => self.hand_derived_rows(&xs, out, j, true),
+            }
+        } else {
+            self.eval_generic(&xs, out, jac);
+        }
+    }
+    fn eval_rows(&self, x: &[f64], out: &mut [f64], jac: &mut [f64], rows: &[bool]) {
+        if self.has_hand_derived() {
+            let xs: [f64; NIN] = std::array::from_fn(|i| x[i]);
+            // a model's Jacobian reads the generalised forces' rows only, unless other
+            // outputs enter its right-hand side
+            let channels = rows[output::WHEEL..].iter().any(|r| *r);
+            self.hand_derived_rows(&xs, out, jac, channels);
+        } else {
+            self.eval(x, out, Some(jac));
+        }
+    }
+}
+
+impl WheelsetContactFn {
+    /// The hand-derived kernel with partials, in rows as wide as the varying inputs (with
+    /// the sink entry): 8 for the 7 of a track-following wheelset.
+    fn hand_derived_rows(&self, x: &[f64; NIN], out: &mut [f64], jac: &mut [f64], channels: bool) {
+        if self.varying_count() <= 7 {
+            self.hand_derived::<true, 8>(x, out, jac, channels);
+        } else {
+            self.hand_derived::<true, 12>(x, out, jac, channels);
+        }
+    }
+
+    /// [`ExternalFn::eval`] by the generic kernel ([`Self::outputs`]), for every
+    /// configuration.
+    fn eval_generic(&self, xs: &[f64; NIN], out: &mut [f64], jac: Option<&mut [f64]>) {
         match jac {
             None => {
                 let mut o = [0.0; NOUT];
-                self.outputs(&xs, &mut o);
+                self.outputs(xs, &mut o);
                 out.copy_from_slice(&o);
             }
             // the gradient over the varying inputs only: 7 of the 11 for a wheelset whose
             // vertical follows the track
             Some(j) => match self.varying_count() {
-                0..=7 => self.jacobian::<7>(&xs, out, j),
-                8 | 9 => self.jacobian::<9>(&xs, out, j),
-                _ => self.jacobian::<NIN>(&xs, out, j),
+                0..=7 => self.jacobian::<7>(xs, out, j),
+                8 | 9 => self.jacobian::<9>(xs, out, j),
+                _ => self.jacobian::<NIN>(xs, out, j),
             },
         }
     }
@@ -1099,7 +1171,8 @@ mod tests {
                 narrow.varying[i] = false;
             }
             let (mut out_n, mut jac_n) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
-            narrow.eval(&x, &mut out_n, Some(&mut jac_n));
+            narrow.eval_generic(&x, &mut out_n, Some(&mut jac_n));
+            f.eval_generic(&x, &mut out, Some(&mut jac));
             for k in 0..NOUT {
                 assert_eq!(out_n[k], out[k], "output {k}");
                 for m in 0..NIN {
@@ -1133,6 +1206,139 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn hand_derived_kernel_equals_the_generic_one() {
+        use crate::contact::creep_force::CreepLaw;
+        let laws = [
+            CreepLaw::KalkerLinear,
+            CreepLaw::JohnsonVermeulen,
+            CreepLaw::ShenHedrickElkins,
+        ];
+        // on the tread, on the flange root, one wheel nearly unloaded, fully saturated
+        let states: [(f64, f64, f64, f64); 4] = [
+            (2.3e-3, 1e-5, 0.05, 1.0),
+            (6.4e-3, -2e-5, -0.08, 1.0),
+            (-4.1e-3, 3.5e-4, 0.02, 1.0),
+            (1.2e-3, 5e-6, 0.6, 4.0),
+        ];
+        let mut checked = 0;
+        for elastic in [false, true] {
+            for law in laws {
+                for creep_forces in [true, false] {
+                    for &(y, roll_offset, ydot, scale) in &states {
+                        let mut f = kernel(elastic, 0.0);
+                        f.mechanics = Arc::new(ContactMechanics::new(law, f.material));
+                        f.creep_forces = creep_forces;
+                        f.creep_scale = scale;
+                        assert!(f.has_hand_derived());
+                        let mut x = [0.0; NIN];
+                        x[input::Y] = y;
+                        x[input::YAW] = -2e-3;
+                        x[input::Y_DOT] = ydot;
+                        x[input::Z_DOT] = -0.01;
+                        x[input::ROLL_DOT] = 0.03;
+                        x[input::X_DOT] = 0.002;
+                        x[input::PITCH_DOT] = 0.3;
+                        x[input::YAW_DOT] = -0.02;
+                        let mut o = [0.0; NOUT];
+                        f.eval_generic(&x, &mut o, None);
+                        x[input::ROLL] = o[output::ROLL_TABLE] + roll_offset;
+                        if elastic {
+                            x[input::Z] = o[output::Z_TABLE] - 1.1e-4;
+                        } else {
+                            x[input::LOAD] = 110e3;
+                        }
+                        let (mut og, mut jg) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
+                        let (mut oh, mut jh) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
+                        let mut ov = [0.0; NOUT];
+                        f.eval_generic(&x, &mut og, Some(&mut jg));
+                        f.hand_derived::<true, 12>(&x, &mut oh, &mut jh, true);
+                        f.hand_derived::<false, 1>(&x, &mut ov, &mut [], false);
+                        // the generalised forces' rows alone, the same
+                        let mut jf = vec![f64::NAN; NOUT * NIN];
+                        f.hand_derived::<true, 12>(&x, &mut [0.0; NOUT], &mut jf, false);
+                        assert_eq!(jf[..6 * NIN], jh[..6 * NIN]);
+                        assert!(
+                            jf[6 * NIN..].iter().all(|v| v.is_nan()),
+                            "other rows untouched"
+                        );
+                        // rows over the varying inputs only: the same partials, zero for
+                        // the others
+                        let mut narrow = kernel(elastic, 0.0);
+                        (narrow.mechanics, narrow.creep_forces, narrow.creep_scale) =
+                            (f.mechanics.clone(), creep_forces, scale);
+                        for i in [input::Z, input::Z_DOT, input::X_DOT, input::PITCH_DOT] {
+                            narrow.varying[i] = false;
+                        }
+                        let mut jn = vec![f64::NAN; NOUT * NIN];
+                        narrow.hand_derived::<true, 8>(&x, &mut [0.0; NOUT], &mut jn, true);
+                        for (k, (a, b)) in jn.iter().zip(&jh).enumerate() {
+                            let m = k % NIN;
+                            let expected = if narrow.varying[m] { *b } else { 0.0 };
+                            assert!(
+                                *a == expected,
+                                "elastic {elastic}, {law:?}, y {y}: narrow ∂{}/∂{m}: {a} vs {expected}",
+                                k / NIN
+                            );
+                        }
+                        let case = format!(
+                            "elastic {elastic}, {law:?}, creep {creep_forces}, y {y}, scale {scale}"
+                        );
+                        for k in 0..NOUT {
+                            let name = f.output_name(k).unwrap();
+                            let tol = 1e-12 * og[k].abs().max(1e-300);
+                            assert!(
+                                (oh[k] - og[k]).abs() <= tol,
+                                "{case}: {name} {} vs {}",
+                                oh[k],
+                                og[k]
+                            );
+                            // the dual numbers round differently from f64 (a/b as a·(1/b))
+                            assert!(
+                                (ov[k] - oh[k]).abs() <= 1e-14 * oh[k].abs(),
+                                "{case}: {name} without partials {} vs {}",
+                                ov[k],
+                                oh[k]
+                            );
+                            let row = &jg[k * NIN..(k + 1) * NIN];
+                            // identically constant outputs (ΣN cos γ = Q) have partials
+                            // of rounding size, from cancelling terms of the output's size
+                            let scale = row.iter().fold(og[k].abs(), |m, v| m.max(v.abs()));
+                            for m in 0..NIN {
+                                let (a, b) = (jh[k * NIN + m], row[m]);
+                                assert!(
+                                    (a - b).abs() <= 1e-9 * scale,
+                                    "{case}: ∂{name}/∂{} = {a}, generic {b}",
+                                    f.input_name(m).unwrap()
+                                );
+                            }
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 48);
+    }
+
+    #[test]
+    fn fast_cube_root_is_within_1e_14() {
+        let mut u = 1e-300;
+        while u < 1e300 {
+            for f in [1.0, 1.37, 2.0, 3.1, 7.9] {
+                let v = u * f;
+                let (fast, exact) = (cbrt_fast(v), v.cbrt());
+                assert!(
+                    (fast - exact).abs() <= 1e-14 * exact,
+                    "{v}: {fast} vs {exact}"
+                );
+            }
+            u *= 10.0;
+        }
+        assert_eq!(cbrt_fast(0.0), 0.0);
+        assert!(cbrt_fast(f64::NAN).is_nan());
     }
 
     #[test]

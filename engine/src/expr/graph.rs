@@ -121,6 +121,12 @@ pub trait ExternalFn: Send + Sync + fmt::Debug {
     fn n_out(&self) -> usize;
     /// Evaluate outputs, and if `jac` is given the partials, row-major `n_out × n_in`.
     fn eval(&self, x: &[f64], out: &mut [f64], jac: Option<&mut [f64]>);
+    /// As [`eval`](Self::eval) with partials, of which only the rows `k` with `rows[k]` are
+    /// read: a function may skip the others and leave them as they were.
+    fn eval_rows(&self, x: &[f64], out: &mut [f64], jac: &mut [f64], rows: &[bool]) {
+        let _ = rows;
+        self.eval(x, out, Some(jac));
+    }
     /// A name for output `k`, for printed equations (else its index).
     fn output_name(&self, _k: usize) -> Option<String> {
         None

@@ -102,13 +102,16 @@ enum Instr {
         n: u32,
     },
     /// Evaluate external function `func` on the slots `call_args[args..args+nargs]`,
-    /// writing outputs at `dst..dst+n_out` and (if `jac`) partials row-major after them.
+    /// writing outputs at `dst..dst+n_out` and (if `jac`) partials row-major after them: of
+    /// the rows `call_rows[rows..rows+n_out]` the tape reads (the others may be left as they
+    /// were).
     Call {
         func: u32,
         args: u32,
         nargs: u32,
         dst: u32,
         jac: bool,
+        rows: u32,
     },
 }
 
@@ -129,6 +132,8 @@ pub struct Tape {
     kinds: Vec<TableKind>,
     /// The argument slots of the external calls.
     call_args: Vec<u32>,
+    /// For each call with partials, which of its outputs' rows of partials the tape reads.
+    call_rows: Vec<bool>,
     /// Scratch sizes for external calls.
     max_call_in: usize,
 }
@@ -149,6 +154,9 @@ impl Tape {
         let mut needed = vec![false; graph.len()];
         let mut stack: Vec<NodeId> = outputs.to_vec();
         let mut call_needs_jac: std::collections::HashMap<CallId, bool> =
+            std::collections::HashMap::new();
+        // the outputs of each call whose partials are read
+        let mut deriv_rows: std::collections::HashMap<CallId, Vec<u32>> =
             std::collections::HashMap::new();
         // the table quantities needed at each (table, argument): evaluated together
         let mut table_uses: std::collections::HashMap<(u32, NodeId), Vec<usize>> =
@@ -174,8 +182,9 @@ impl Tape {
                     call_needs_jac.entry(*c).or_insert(false);
                     stack.extend(graph.call(*c).args.iter().copied());
                 }
-                Node::CallDeriv(c, _, _) => {
+                Node::CallDeriv(c, out, _) => {
                     call_needs_jac.insert(*c, true);
+                    deriv_rows.entry(*c).or_default().push(*out);
                     stack.extend(graph.call(*c).args.iter().copied());
                 }
             }
@@ -187,6 +196,7 @@ impl Tape {
         let mut time_instrs = Vec::new();
         let mut kinds = Vec::new();
         let mut call_args = Vec::new();
+        let mut call_rows = Vec::new();
         let mut call_block: std::collections::HashMap<CallId, u32> =
             std::collections::HashMap::new();
         let mut tables: Vec<Arc<dyn TableFn>> = Vec::new();
@@ -309,12 +319,21 @@ impl Tape {
                         max_call_in = max_call_in.max(n_in);
                         let args = index(call_args.len());
                         call_args.extend(site.args.iter().map(|a| slot_of[a.index()]));
+                        let rows = index(call_rows.len());
+                        if jac {
+                            let mut mask = vec![false; n_out];
+                            for &o in &deriv_rows[c] {
+                                mask[o as usize] = true;
+                            }
+                            call_rows.extend(mask);
+                        }
                         target.push(Instr::Call {
                             func: fi,
                             args,
                             nargs: index(site.args.len()),
                             dst,
                             jac,
+                            rows,
                         });
                         call_block.insert(*c, dst);
                         dst
@@ -346,6 +365,7 @@ impl Tape {
             funcs,
             kinds,
             call_args,
+            call_rows,
             max_call_in,
         }
     }
@@ -449,6 +469,7 @@ impl Tape {
                     nargs,
                     dst,
                     jac,
+                    rows,
                 } => {
                     let f = &tape.funcs[func as usize];
                     let n_in = nargs as usize;
@@ -459,12 +480,12 @@ impl Tape {
                     }
                     let d = dst as usize;
                     let (outs, rest) = v[d..].split_at_mut(n_out);
-                    let j = if jac {
-                        Some(&mut rest[..n_out * n_in])
+                    if jac {
+                        let rows = &tape.call_rows[rows as usize..rows as usize + n_out];
+                        f.eval_rows(&buf.args[..n_in], outs, &mut rest[..n_out * n_in], rows);
                     } else {
-                        None
-                    };
-                    f.eval(&buf.args[..n_in], outs, j);
+                        f.eval(&buf.args[..n_in], outs, None);
+                    }
                 }
             }
         }

@@ -1,0 +1,706 @@
+//! The wheelset contact with hand-derived partials, for the configurations most models use:
+//! profile-based Hertz contact (no precomputed mechanics table), no normal damping, and
+//! Kalker's linear law with or without Johnson–Vermeulen or Shen–Hedrick–Elkins saturation.
+//!
+//! The formulas are [`WheelsetContactFn::outputs`]'s (a test checks values and partials
+//! against it); the partials follow the structure forward-mode differentiation cannot see:
+//! - everything read from the contact table, Hertz's shape and Kalker's coefficients depends
+//!   on the lateral displacement y only, so carries one derivative (d/dy);
+//! - the normal loads depend on y, the roll and the load (track-following) or y, z and the
+//!   roll (elastic), so carry three;
+//! - only the creepages, the creep forces and the forces on the wheelset carry a full row.
+//!
+//! Hertz's ellipse is scaled from the approach u that gives the load, α = √(u/(r_δ (A+B)))
+//! (δ = r_δ α² (A+B), Johnson 1985 eq. 4.37), the same α as (c N)^{1/3} for N = K_H u^{3/2}
+//! without a cube root.
+
+use num_dual::{Dual64, DualNum};
+
+use super::{
+    B_MIN, NIN, Q_SMALL, QuasiStaticNormalFn, WHEEL_QUANTITIES, WheelsetContactFn, input, output,
+    pow15,
+};
+use crate::contact::creep_force::CreepLaw;
+use crate::contact::element::{PACKED, packed_wheel};
+use crate::contact::hertz::HertzTable;
+
+/// A row of partials over the varying inputs, compact (`Columns`), `W` wide.
+type Row<const W: usize> = [f64; W];
+
+/// Where each input's partial goes in a compact row: the varying inputs in order, the others
+/// all to the last entry, a sink never read.
+type Columns = [usize; NIN];
+
+/// The compact columns of rows `W` wide; `W` must exceed the number of varying inputs (the
+/// value-only kernel, which has no rows, takes `W` = 1: everything in the sink).
+fn columns<const W: usize>(varying: &[bool; NIN]) -> Columns {
+    let mut p = [W - 1; NIN];
+    let mut n = 0;
+    for (m, v) in varying.iter().enumerate() {
+        if *v {
+            p[m] = n.min(W - 1);
+            n += 1;
+        }
+    }
+    debug_assert!(W == 1 || n < W, "{n} varying inputs in rows {W} wide");
+    p
+}
+
+/// A row with `v` in column `i`.
+#[inline]
+fn unit<const W: usize>(i: usize, v: f64) -> Row<W> {
+    let mut r = [0.0; W];
+    r[i] = v;
+    r
+}
+
+/// `a x + b y`.
+#[inline]
+fn lin<const W: usize>(a: f64, x: &Row<W>, b: f64, y: &Row<W>) -> Row<W> {
+    std::array::from_fn(|k| a * x[k] + b * y[k])
+}
+
+/// `y += a x`.
+#[inline]
+fn axpy<const W: usize>(y: &mut Row<W>, a: f64, x: &Row<W>) {
+    for k in 0..W {
+        y[k] += a * x[k];
+    }
+}
+
+/// Row `k` of the full `NOUT × NIN` partials from its compact row (zero for the inputs that
+/// do not vary).
+#[inline]
+fn put<const W: usize>(jac: &mut [f64], k: usize, row: &Row<W>, p: &Columns) {
+    let mut r = *row;
+    r[W - 1] = 0.0;
+    let dst = &mut jac[k * NIN..(k + 1) * NIN];
+    for m in 0..NIN {
+        dst[m] = r[p[m]];
+    }
+}
+
+/// Taylor coefficients (−1)^k/(2k+1)! of sin x / x and (−1)^k/(2k)! of cos x in x², k ≤ 10.
+const SIN_COS_TAYLOR: ([f64; 11], [f64; 11]) = {
+    let (mut s, mut c) = ([0.0; 11], [0.0; 11]);
+    let mut f = 1.0; // n!
+    let mut n = 0;
+    while n < 22 {
+        let sign = if (n / 2) % 2 == 0 { 1.0 } else { -1.0 };
+        if n % 2 == 0 {
+            c[n / 2] = sign / f;
+        } else {
+            s[n / 2] = sign / f;
+        }
+        n += 1;
+        f *= n as f64;
+    }
+    (s, c)
+};
+
+/// The widest contact angle [rad] for [`sin_cos_angle`]'s polynomials (72°, beyond the
+/// flange angles of common profiles).
+const SIN_COS_RANGE: f64 = 1.25;
+
+/// sin and cos of a contact angle: for |γ| ≤ 1.25 rad their Taylor polynomials in γ² to
+/// degree 21 and 20 (the next terms are below 1e-18 there), to a few ulps of the library's
+/// (a test checks), about a fifth of its instructions; other angles go to `f64::sin_cos`.
+#[inline]
+fn sin_cos_angle(x: f64) -> (f64, f64) {
+    if !(x.abs() <= SIN_COS_RANGE) {
+        return x.sin_cos();
+    }
+    let (ks, kc) = &SIN_COS_TAYLOR;
+    let x2 = x * x;
+    let (mut s, mut c) = (ks[10], kc[10]);
+    for k in (0..10).rev() {
+        s = s * x2 + ks[k];
+        c = c * x2 + kc[k];
+    }
+    (x * s, c)
+}
+
+#[cfg(test)]
+#[test]
+fn contact_angle_sine_and_cosine_match_the_library() {
+    for i in -2600..=2600 {
+        let x = f64::from(i) * 5e-4 + 1e-7;
+        let (s, c) = sin_cos_angle(x);
+        let (s0, c0) = x.sin_cos();
+        assert!(
+            (s - s0).abs() <= 3.0 * f64::EPSILON * s0.abs().max(1e-300),
+            "sin {x}: {s} vs {s0}"
+        );
+        assert!(
+            (c - c0).abs() <= 3.0 * f64::EPSILON * c0.abs(),
+            "cos {x}: {c} vs {c0}"
+        );
+    }
+    assert_eq!(sin_cos_angle(2.0), 2.0f64.sin_cos());
+    assert!(sin_cos_angle(f64::NAN).0.is_nan());
+}
+
+/// The creep laws the hand-derived kernel covers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Law {
+    Linear,
+    JohnsonVermeulen,
+    ShenHedrickElkins,
+}
+
+/// One wheel's geometry and Hertz shape, each with its derivative in y (`d_…`).
+#[derive(Debug, Clone, Copy, Default)]
+struct Wheel {
+    r: f64,
+    d_r: f64,
+    gamma: f64,
+    d_gamma: f64,
+    yc: f64,
+    d_yc: f64,
+    l: f64,
+    d_l: f64,
+    sg: f64,
+    d_sg: f64,
+    cg: f64,
+    d_cg: f64,
+    /// Hertz constant K_H, ellipse factors m_x, m_y, c (a = m_x (c N)^{1/3}) and
+    /// h = 1/(r_δ (A+B)) (α² = h u).
+    k: f64,
+    d_k: f64,
+    mx: f64,
+    d_mx: f64,
+    my: f64,
+    d_my: f64,
+    cc: f64,
+    d_cc: f64,
+    h: f64,
+    /// Kalker's C11, C22, C23, C33 at m_x/m_y.
+    kc: [f64; 4],
+    d_kc: [f64; 4],
+}
+
+impl WheelsetContactFn {
+    fn hand_law(&self) -> Option<Law> {
+        match self.mechanics.law() {
+            CreepLaw::KalkerLinear => Some(Law::Linear),
+            CreepLaw::JohnsonVermeulen => Some(Law::JohnsonVermeulen),
+            CreepLaw::ShenHedrickElkins => Some(Law::ShenHedrickElkins),
+            CreepLaw::Fastsim(_) | CreepLaw::Polach(_) => None,
+        }
+    }
+
+    /// Whether [`Self::hand_derived`] covers this configuration.
+    pub(super) fn has_hand_derived(&self) -> bool {
+        self.columns.tabulated.is_none() && self.normal_damping == 0.0 && self.hand_law().is_some()
+    }
+
+    fn wheel<const JAC: bool>(&self, i: usize, cols: &[(f64, f64); PACKED], y_r: f64) -> Wheel {
+        let b = packed_wheel(i);
+        let [
+            (r, d_r),
+            (gamma, d_gamma),
+            (yc, d_yc),
+            (ra, d_ra),
+            (rb, d_rb),
+        ] = std::array::from_fn(|k| cols[b + k]);
+        let (sg, cg) = sin_cos_angle(gamma);
+        let (a_curv, d_a) = (ra * 0.5, d_ra * 0.5);
+        let (b_curv, d_b) = if rb * 0.5 > B_MIN {
+            (rb * 0.5, d_rb * 0.5)
+        } else {
+            (B_MIN, 0.0)
+        };
+        let mut w = Wheel {
+            r,
+            d_r,
+            gamma,
+            d_gamma,
+            yc,
+            d_yc,
+            l: yc - y_r,
+            d_l: d_yc - 1.0,
+            sg,
+            d_sg: cg * d_gamma,
+            cg,
+            d_cg: -sg * d_gamma,
+            ..Wheel::default()
+        };
+        let kalker = self.mechanics.kalker();
+        let table = HertzTable::global();
+        if JAC {
+            let Ok(s) = table.shape(Dual64::new(a_curv, d_a), Dual64::new(b_curv, d_b)) else {
+                return w.outside_hertz();
+            };
+            let (mx, my, cc) = s.ellipse_factors(&self.material);
+            let k = s.hertz_constant(&self.material);
+            let h = (s.r_delta * s.curvature_sum).recip();
+            let kc = kalker.coefficients(mx, my);
+            let kc = [kc.c11, kc.c22, kc.c23, kc.c33];
+            (w.k, w.d_k, w.mx, w.d_mx, w.my, w.d_my) = (k.re, k.eps, mx.re, mx.eps, my.re, my.eps);
+            (w.cc, w.d_cc, w.h) = (cc.re, cc.eps, h.re);
+            w.kc = kc.map(|v| v.re);
+            w.d_kc = kc.map(|v| v.eps);
+        } else {
+            let Ok(s) = table.shape(a_curv, b_curv) else {
+                return w.outside_hertz();
+            };
+            (w.mx, w.my, w.cc) = s.ellipse_factors(&self.material);
+            w.k = s.hertz_constant(&self.material);
+            w.h = (s.r_delta * s.curvature_sum).recip();
+            let kc = kalker.coefficients(w.mx, w.my);
+            w.kc = [kc.c11, kc.c22, kc.c23, kc.c33];
+        }
+        w
+    }
+
+    /// The outputs, and with `JAC` their partials row-major `NOUT × NIN` in `jac` (every
+    /// input, varying or not): those of the generalised forces, and with `channel_rows` those
+    /// of every other output (else left as they were).
+    pub(super) fn hand_derived<const JAC: bool, const W: usize>(
+        &self,
+        x: &[f64; NIN],
+        out: &mut [f64],
+        jac: &mut [f64],
+        channel_rows: bool,
+    ) {
+        let cols = columns::<W>(&self.varying);
+        let [
+            col_y,
+            col_z,
+            col_roll,
+            col_yaw,
+            col_ydot,
+            col_zdot,
+            col_rolldot,
+            col_xdot,
+            col_pitchdot,
+            col_yawdot,
+            col_load,
+        ] = cols;
+        let law = self.hand_law().unwrap_or(Law::Linear);
+        let [
+            y_r,
+            z_r,
+            phi_r,
+            psi,
+            ydot,
+            zdot,
+            phidot,
+            xdot,
+            thetadot,
+            psidot,
+            load,
+        ] = *x;
+        let c = &self.columns;
+        let at = c.roll.segment(y_r);
+        let packed = c.packed_at::<JAC>(at);
+        let [(roll_tab, d_roll), (z_tab, d_ztab)] = [packed[0], packed[1]];
+        let dphi = phi_r - roll_tab;
+        let dz = z_tab - z_r;
+        let w = [
+            self.wheel::<JAC>(0, &packed, y_r),
+            self.wheel::<JAC>(1, &packed, y_r),
+        ];
+
+        // normal loads, the approaches that give them, and their partials in (y, z, roll, Q)
+        let mut approach = [0.0; 2];
+        let mut g_approach = [[0.0; 3]; 2]; // ∂/∂(y, z, roll)
+        for i in 0..2 {
+            let wi = &w[i];
+            approach[i] = (dz - dphi * wi.l) * wi.cg;
+            g_approach[i] = [
+                wi.cg * (d_ztab + wi.l * d_roll - dphi * wi.d_l) + (dz - dphi * wi.l) * wi.d_cg,
+                -wi.cg,
+                -wi.cg * wi.l,
+            ];
+        }
+        let mut normal = [0.0; 2];
+        let mut u = [0.0; 2];
+        let mut g_normal = [[0.0; 4]; 2]; // ∂/∂(y, z, roll, Q)
+        if self.elastic {
+            for i in 0..2 {
+                let v = approach[i];
+                if v > 0.0 {
+                    u[i] = v;
+                    normal[i] = w[i].k * pow15(v);
+                    if JAC {
+                        let s = 1.5 * w[i].k * v.sqrt();
+                        let g = &g_approach[i];
+                        g_normal[i] = [s * g[0] + pow15(v) * w[i].d_k, s * g[1], s * g[2], 0.0];
+                    }
+                }
+            }
+        } else {
+            // Σ N_i cos γ_i = load with offsets Δ_i = −(φ_r − φ_tab) l_i cos γ_i
+            let d = [0, 1].map(|i| -(dphi * w[i].l * w[i].cg));
+            let qs = [load, d[0], d[1], w[0].k, w[1].k, w[0].cg, w[1].cg];
+            let mut j = [0.0; 14];
+            (normal, u) = QuasiStaticNormalFn::evaluate(&qs, JAC.then_some(&mut j[..]));
+            if JAC {
+                // ∂Δ_i/∂y and ∂Δ_i/∂roll
+                let dd = [0, 1].map(|i| {
+                    let wi = &w[i];
+                    (
+                        wi.l * wi.cg * d_roll - dphi * (wi.d_l * wi.cg + wi.l * wi.d_cg),
+                        -wi.l * wi.cg,
+                    )
+                });
+                for i in 0..2 {
+                    let j = &j[i * 7..i * 7 + 7];
+                    g_normal[i] = [
+                        j[1] * dd[0].0
+                            + j[2] * dd[1].0
+                            + j[3] * w[0].d_k
+                            + j[4] * w[1].d_k
+                            + j[5] * w[0].d_cg
+                            + j[6] * w[1].d_cg,
+                        0.0,
+                        j[1] * dd[0].1 + j[2] * dd[1].1,
+                        j[0],
+                    ];
+                }
+            }
+        }
+
+        // creepages, creep forces and the forces on the wheelset
+        let (v, om) = (self.speed, self.spin);
+        let inv_v = 1.0 / v;
+        let omega_x = phidot - psi * om;
+        let omega_y = thetadot + om;
+        let omega_z = psidot + phi_r * om;
+        let ks = self.creep_scale;
+        let g_shear = self.mechanics.material().shear;
+        let mut force = [0.0; 6];
+        let mut g_force = [[0.0; W]; 6];
+        let mut fy_sum = 0.0;
+        let mut g_fy_sum = [0.0; W];
+        for i in 0..2 {
+            let wi = &w[i];
+            let si = if i == 0 { 1.0 } else { -1.0 };
+            let (r, l, sg, cg) = (wi.r, wi.l, wi.sg, wi.cg);
+            let n = normal[i];
+            let g_n = {
+                let g = &g_normal[i];
+                let mut row = [0.0; W];
+                (row[col_y], row[col_z], row[col_roll], row[col_load]) = (g[0], g[1], g[2], g[3]);
+                row
+            };
+            let vx = xdot + v - omega_y * r - psidot * l;
+            let vy = ydot + omega_x * r;
+            let vz = zdot + phidot * l;
+            let xi_x = vx * inv_v;
+            let xi_y = (vy * cg + vz * sg * si) * inv_v;
+            let spin = (omega_y * sg * (-si) + omega_z * cg) * inv_v;
+            let mut g_xi_x = [0.0; W];
+            let mut g_xi_y = [0.0; W];
+            let mut g_spin = [0.0; W];
+            if JAC {
+                g_xi_x[col_xdot] = inv_v;
+                g_xi_x[col_pitchdot] = -r * inv_v;
+                g_xi_x[col_yawdot] = -l * inv_v;
+                g_xi_x[col_y] = -(omega_y * wi.d_r + psidot * wi.d_l) * inv_v;
+                g_xi_y[col_ydot] = cg * inv_v;
+                g_xi_y[col_rolldot] = (r * cg + l * sg * si) * inv_v;
+                g_xi_y[col_yaw] = -om * r * cg * inv_v;
+                g_xi_y[col_zdot] = sg * si * inv_v;
+                g_xi_y[col_y] = (omega_x * wi.d_r * cg
+                    + vy * wi.d_cg
+                    + si * (phidot * wi.d_l * sg + vz * wi.d_sg))
+                    * inv_v;
+                g_spin[col_pitchdot] = -si * sg * inv_v;
+                g_spin[col_yawdot] = cg * inv_v;
+                g_spin[col_roll] = om * cg * inv_v;
+                g_spin[col_y] = (-si * omega_y * wi.d_sg + omega_z * wi.d_cg) * inv_v;
+            }
+
+            // the ellipse and the creep law
+            let (mut fx, mut fy, mut mz, mut semi_a, mut semi_b) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            let (mut g_fx, mut g_fy, mut g_mz) = ([0.0; W], [0.0; W], [0.0; W]);
+            let (mut g_a, mut g_b) = ([0.0; W], [0.0; W]);
+            if n > 0.0 {
+                let alpha = (u[i] * wi.h).sqrt();
+                // α's partials in N and in y at fixed N, as for α = (c N)^{1/3}
+                let alpha_n = alpha / (3.0 * n);
+                let alpha_y = alpha * wi.d_cc / (3.0 * wi.cc);
+                semi_a = wi.mx * alpha;
+                semi_b = wi.my * alpha;
+                if JAC && channel_rows {
+                    g_a = g_n.map(|d| d * wi.mx * alpha_n);
+                    g_a[col_y] += wi.mx * alpha_y + wi.d_mx * alpha;
+                    g_b = g_n.map(|d| d * wi.my * alpha_n);
+                    g_b[col_y] += wi.my * alpha_y + wi.d_my * alpha;
+                }
+                let limit = self.friction * n;
+                let saturates = law != Law::Linear;
+                if self.creep_forces && semi_a > 0.0 && semi_b > 0.0 && !(saturates && limit <= 0.0)
+                {
+                    let c2 = semi_a * semi_b;
+                    let ellipse = Ellipse {
+                        c2,
+                        c2_n: 2.0 * c2 * alpha_n / alpha,
+                        c2_y: alpha * alpha * (wi.d_mx * wi.my + wi.mx * wi.d_my)
+                            + 2.0 * c2 * alpha_y / alpha,
+                        kc: wi.kc,
+                        d_kc: wi.d_kc,
+                        shear: g_shear,
+                    };
+                    let (f, p) = creep_law::<JAC>(
+                        law,
+                        &ellipse,
+                        [xi_x * ks, xi_y * ks, spin * ks],
+                        n,
+                        limit,
+                    );
+                    (fx, fy, mz) = (f[0], f[1], f[2]);
+                    if JAC {
+                        // ∇F = F_N ∇N + F_y e_y + k (F_ξx ∇ξx + F_ξy ∇ξy + F_φ ∇φ)
+                        let expand = |p: &[f64; 5]| {
+                            let mut g = g_n.map(|d| d * p[0]);
+                            g[col_y] += p[1];
+                            axpy(&mut g, ks * p[2], &g_xi_x);
+                            axpy(&mut g, ks * p[3], &g_xi_y);
+                            axpy(&mut g, ks * p[4], &g_spin);
+                            g
+                        };
+                        (g_fx, g_fy, g_mz) = (expand(&p[0]), expand(&p[1]), expand(&p[2]));
+                    }
+                }
+            }
+
+            // force of the rail on the wheel in the track frame: Fx x̂ + Fy t + N n
+            let fy_t = fy * cg - n * sg * si;
+            let fz_t = fy * sg * si + n * cg;
+            // at the contact point (0, l, −(r − φ_r l)) from the wheelset centre, with the spin
+            // moment Mz n about the normal n = (0, −s sin γ, cos γ)
+            let arm_z = -(r - phi_r * l);
+            force[0] += fx;
+            force[1] += fy_t;
+            force[2] += fz_t;
+            force[3] += l * fz_t - arm_z * fy_t;
+            force[4] += arm_z * fx - mz * sg * si;
+            force[5] += mz * cg - l * fx;
+            fy_sum += fy_t;
+            let y_force = -fy_t * si;
+            let q_force = fz_t;
+            let q_clamped = if q_force > Q_SMALL { q_force } else { Q_SMALL };
+            let yq = y_force / q_clamped;
+            let base = output::WHEEL + i * WHEEL_QUANTITIES.len();
+            out[base..base + WHEEL_QUANTITIES.len()].copy_from_slice(&[
+                n,
+                fx,
+                fy,
+                mz,
+                xi_x,
+                xi_y,
+                spin,
+                y_force,
+                q_force,
+                yq,
+                r,
+                wi.gamma,
+                wi.yc,
+                semi_a,
+                semi_b,
+                approach[i],
+            ]);
+            if !JAC {
+                continue;
+            }
+            let mut g_fy_t = lin(cg, &g_fy, -sg * si, &g_n);
+            g_fy_t[col_y] += fy * wi.d_cg - n * wi.d_sg * si;
+            let mut g_fz_t = lin(sg * si, &g_fy, cg, &g_n);
+            g_fz_t[col_y] += fy * wi.d_sg * si + n * wi.d_cg;
+            let mut g_arm_z = [0.0; W];
+            g_arm_z[col_y] = -(wi.d_r - phi_r * wi.d_l);
+            g_arm_z[col_roll] = l;
+            axpy(&mut g_force[0], 1.0, &g_fx);
+            axpy(&mut g_force[1], 1.0, &g_fy_t);
+            axpy(&mut g_force[2], 1.0, &g_fz_t);
+            axpy(&mut g_force[3], l, &g_fz_t);
+            axpy(&mut g_force[3], -arm_z, &g_fy_t);
+            axpy(&mut g_force[3], -fy_t, &g_arm_z);
+            g_force[3][col_y] += fz_t * wi.d_l;
+            axpy(&mut g_force[4], arm_z, &g_fx);
+            axpy(&mut g_force[4], fx, &g_arm_z);
+            axpy(&mut g_force[4], -sg * si, &g_mz);
+            g_force[4][col_y] -= mz * wi.d_sg * si;
+            axpy(&mut g_force[5], cg, &g_mz);
+            axpy(&mut g_force[5], -l, &g_fx);
+            g_force[5][col_y] += mz * wi.d_cg - fx * wi.d_l;
+            axpy(&mut g_fy_sum, 1.0, &g_fy_t);
+            if !channel_rows {
+                continue;
+            }
+            let g_y_force = g_fy_t.map(|d| -d * si);
+            let g_yq = if q_force > Q_SMALL {
+                lin(1.0 / q_clamped, &g_y_force, -yq / q_clamped, &g_fz_t)
+            } else {
+                g_y_force.map(|d| d / Q_SMALL)
+            };
+            let mut g_approach_row = [0.0; W];
+            (
+                g_approach_row[col_y],
+                g_approach_row[col_z],
+                g_approach_row[col_roll],
+            ) = (g_approach[i][0], g_approach[i][1], g_approach[i][2]);
+            let rows = [
+                g_n,
+                g_fx,
+                g_fy,
+                g_mz,
+                g_xi_x,
+                g_xi_y,
+                g_spin,
+                g_y_force,
+                g_fz_t,
+                g_yq,
+                unit(col_y, wi.d_r),
+                unit(col_y, wi.d_gamma),
+                unit(col_y, wi.d_yc),
+                g_a,
+                g_b,
+                g_approach_row,
+            ];
+            for (q, row) in rows.iter().enumerate() {
+                put(jac, base + q, row, &cols);
+            }
+        }
+        out[..6].copy_from_slice(&force);
+        out[output::SUM_Y] = -fy_sum;
+        out[output::ROLL_TABLE] = roll_tab;
+        out[output::Z_TABLE] = z_tab;
+        out[output::HERTZ_CONSTANT] = w[0].k;
+        out[output::HERTZ_CONSTANT + 1] = w[1].k;
+        if JAC {
+            for (k, row) in g_force.iter().enumerate() {
+                put(jac, k, row, &cols);
+            }
+        }
+        if JAC && channel_rows {
+            let k = output::SUM_Y;
+            put(jac, k, &g_fy_sum.map(|d| -d), &cols);
+            // the rows of quantities of y alone
+            jac[output::ROLL_TABLE * NIN..].fill(0.0);
+            jac[output::ROLL_TABLE * NIN + input::Y] = d_roll;
+            jac[output::Z_TABLE * NIN + input::Y] = d_ztab;
+            jac[output::HERTZ_CONSTANT * NIN + input::Y] = w[0].d_k;
+            jac[(output::HERTZ_CONSTANT + 1) * NIN + input::Y] = w[1].d_k;
+        }
+    }
+}
+
+impl Wheel {
+    /// Curvatures outside Hertz theory: no contact shape (NaN, as the general kernel).
+    fn outside_hertz(mut self) -> Self {
+        let nan = f64::NAN;
+        (self.k, self.mx, self.my, self.cc, self.h) = (nan, nan, nan, nan, nan);
+        (self.d_k, self.d_mx, self.d_my, self.d_cc) = (nan, nan, nan, nan);
+        self.kc = [nan; 4];
+        self.d_kc = [nan; 4];
+        self
+    }
+}
+
+/// The contact ellipse as the creep law sees it: c² = ab with its partials in N and in y at
+/// fixed N, Kalker's coefficients with their y-derivatives, the shear modulus.
+struct Ellipse {
+    c2: f64,
+    c2_n: f64,
+    c2_y: f64,
+    kc: [f64; 4],
+    d_kc: [f64; 4],
+    shear: f64,
+}
+
+/// Kalker's linear law (`ContactMechanics::creep_forces_with_coefficients`), optionally
+/// saturated at the friction limit μN: [Fx, Fy, Mz] from the (scaled) creepages `xi`, and
+/// with `JAC` their partials in (N, y at fixed N, ξx, ξy, φ).
+fn creep_law<const JAC: bool>(
+    law: Law,
+    e: &Ellipse,
+    xi: [f64; 3],
+    n: f64,
+    limit: f64,
+) -> ([f64; 3], [[f64; 5]; 3]) {
+    let [c11, c22, c23, c33] = e.kc;
+    let g = e.shear;
+    let c2 = e.c2;
+    let c1 = c2.sqrt();
+    let f11 = c2 * c11 * g;
+    let f22 = c2 * c22 * g;
+    let f23 = c2 * c1 * c23 * g;
+    let f33 = c2 * c2 * c33 * g;
+    let [kx, ky, sp] = xi;
+    let spin = law != Law::JohnsonVermeulen;
+    let fx0 = -f11 * kx;
+    let (fy0, mz0) = if spin {
+        (-f22 * ky - f23 * sp, f23 * ky - f33 * sp)
+    } else {
+        (-f22 * ky, 0.0)
+    };
+    let (mut px, mut py, mut pm) = ([0.0; 5], [0.0; 5], [0.0; 5]);
+    if JAC {
+        let [d11, d22, d23, d33] = e.d_kc;
+        // (∂/∂N, ∂/∂y) of f_jk = G C_jk c^p for c^p = c², c³, c⁴ (p(c²)^{p/2−1} ∂c²)
+        let pf = |cj: f64, dj: f64, pow_c: f64, d_pow_c: f64| {
+            [
+                g * cj * d_pow_c * e.c2_n,
+                g * (cj * d_pow_c * e.c2_y + pow_c * dj),
+            ]
+        };
+        let p11 = pf(c11, d11, c2, 1.0);
+        let p22 = pf(c22, d22, c2, 1.0);
+        px = [-kx * p11[0], -kx * p11[1], -f11, 0.0, 0.0];
+        if spin {
+            let p23 = pf(c23, d23, c2 * c1, 1.5 * c1);
+            let p33 = pf(c33, d33, c2 * c2, 2.0 * c2);
+            py = [
+                -ky * p22[0] - sp * p23[0],
+                -ky * p22[1] - sp * p23[1],
+                0.0,
+                -f22,
+                -f23,
+            ];
+            pm = [
+                ky * p23[0] - sp * p33[0],
+                ky * p23[1] - sp * p33[1],
+                0.0,
+                f23,
+                -f33,
+            ];
+        } else {
+            py = [-ky * p22[0], -ky * p22[1], 0.0, -f22, 0.0];
+        }
+    }
+    if law == Law::Linear {
+        return ([fx0, fy0, mz0], [px, py, pm]);
+    }
+    // the saturation cubic of `creep_force::saturation_ratio`: ε(u), u = F0/(μN)
+    let f0_sq = fx0 * fx0 + fy0 * fy0;
+    let mut eps = 1.0;
+    let mut p_eps = [0.0; 5];
+    if f0_sq > 0.0 {
+        let f0 = f0_sq.sqrt();
+        let u = f0 / limit;
+        let d_eps;
+        (eps, d_eps) = if u <= 3.0 {
+            (1.0 - u / 3.0 + u * u / 27.0, -1.0 / 3.0 + 2.0 * u / 27.0)
+        } else {
+            (1.0 / u, -1.0 / (u * u))
+        };
+        if JAC {
+            // ∂u = (Fx0 ∂Fx0 + Fy0 ∂Fy0)/(F0 μN) − u ∂N/N
+            let w = 1.0 / (f0 * limit);
+            p_eps = std::array::from_fn(|v| d_eps * (fx0 * px[v] + fy0 * py[v]) * w);
+            p_eps[0] -= d_eps * u / n;
+        }
+    }
+    let sat =
+        |f0: f64, p: &[f64; 5]| -> [f64; 5] { std::array::from_fn(|v| eps * p[v] + f0 * p_eps[v]) };
+    let partials = if JAC {
+        [sat(fx0, &px), sat(fy0, &py), sat(mz0, &pm)]
+    } else {
+        [[0.0; 5]; 3]
+    };
+    ([fx0 * eps, fy0 * eps, mz0 * eps], partials)
+}
