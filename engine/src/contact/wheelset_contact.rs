@@ -11,7 +11,7 @@
 //!   linear law, saturated or not (most models): partials derived by hand, following which
 //!   inputs each quantity depends on, and only the rows the model's Jacobian reads
 //!   ([`ExternalFn::eval_rows`]);
-//! - the generic [`WheelsetContactFn::outputs`], for every configuration (precomputed
+//! - the generic `WheelsetContactFn::outputs`, for every configuration (precomputed
 //!   mechanics tables, normal damping, FASTSIM, Polach): a forward-mode gradient ([`Grad`])
 //!   over those of its 11 inputs that vary in the model, for the arithmetic, with the costly
 //!   parts — Hertz's elliptic integrals, the quasi-static loads' Newton solve, the creep law —
