@@ -1025,7 +1025,7 @@ impl ExternalFn for WheelsetContactFn {
             let xs: [f64; NIN] = std::array::from_fn(|i| x[i]);
             // a model's Jacobian reads the generalised forces' rows only, unless other
             // outputs enter its right-hand side
-            let channels = rows[output::WHEEL..].iter().any(|r| *r);
+            let channels = rows[output::WHEEL..].iter().fold(false, |a, r| a | r);
             self.hand_derived_rows(&xs, out, jac, channels);
         } else {
             self.eval(x, out, Some(jac));

@@ -510,27 +510,26 @@ impl WheelsetContactFn {
             g_fy_t[col_y] += fy * wi.d_cg - n * wi.d_sg * si;
             let mut g_fz_t = lin(sg * si, &g_fy, cg, &g_n);
             g_fz_t[col_y] += fy * wi.d_sg * si + n * wi.d_cg;
-            let mut g_arm_z = [0.0; W];
-            g_arm_z[col_y] = -(wi.d_r - phi_r * wi.d_l);
-            g_arm_z[col_roll] = l;
+            // the arm's partials: in y and in the roll only
+            let (arm_y, arm_roll) = (-(wi.d_r - phi_r * wi.d_l), l);
             axpy(&mut g_force[0], 1.0, &g_fx);
             axpy(&mut g_force[1], 1.0, &g_fy_t);
             axpy(&mut g_force[2], 1.0, &g_fz_t);
             axpy(&mut g_force[3], l, &g_fz_t);
             axpy(&mut g_force[3], -arm_z, &g_fy_t);
-            axpy(&mut g_force[3], -fy_t, &g_arm_z);
-            g_force[3][col_y] += fz_t * wi.d_l;
+            g_force[3][col_y] += fz_t * wi.d_l - fy_t * arm_y;
+            g_force[3][col_roll] -= fy_t * arm_roll;
             axpy(&mut g_force[4], arm_z, &g_fx);
-            axpy(&mut g_force[4], fx, &g_arm_z);
             axpy(&mut g_force[4], -sg * si, &g_mz);
-            g_force[4][col_y] -= mz * wi.d_sg * si;
+            g_force[4][col_y] += fx * arm_y - mz * wi.d_sg * si;
+            g_force[4][col_roll] += fx * arm_roll;
             axpy(&mut g_force[5], cg, &g_mz);
             axpy(&mut g_force[5], -l, &g_fx);
             g_force[5][col_y] += mz * wi.d_cg - fx * wi.d_l;
-            axpy(&mut g_fy_sum, 1.0, &g_fy_t);
             if !channel_rows {
                 continue;
             }
+            axpy(&mut g_fy_sum, 1.0, &g_fy_t);
             let g_y_force = g_fy_t.map(|d| -d * si);
             let g_yq = if q_force > Q_SMALL {
                 lin(1.0 / q_clamped, &g_y_force, -yq / q_clamped, &g_fz_t)
