@@ -105,8 +105,9 @@ fn bench_element(c: &mut Criterion) {
 /// The contact of both wheels of a wheelset as the element evaluates it (`WheelsetContactFn`:
 /// table lookups at the lateral displacement, Hertz's shape, the quasi-static normal loads,
 /// creepages, Kalker linear with Shen–Hedrick–Elkins saturation, the forces on the wheelset)
-/// — value only, and with its Jacobian block over the 11 inputs: issue 4's "one wheel–rail
-/// contact evaluation" is half of it.
+/// — value only, with its whole Jacobian block (43 outputs × 11 inputs), and with the rows of
+/// the generalised forces, which a model's Jacobian reads: issue 4's "one wheel–rail contact
+/// evaluation" is half of it.
 fn bench_contact_kernel(c: &mut Criterion) {
     use engine::contact::wheelset_contact::{input, output};
     use engine::expr::ExternalFn;

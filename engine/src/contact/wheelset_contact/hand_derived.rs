@@ -23,6 +23,7 @@ use super::{
 use crate::contact::creep_force::CreepLaw;
 use crate::contact::element::{PACKED, packed_wheel};
 use crate::contact::hertz::HertzTable;
+use crate::contact::kalker::KalkerCoefficients;
 
 /// A row of partials over the varying inputs, compact (`Columns`), `W` wide.
 type Row<const W: usize> = [f64; W];
@@ -225,32 +226,36 @@ impl WheelsetContactFn {
             d_cg: -sg * d_gamma,
             ..Wheel::default()
         };
-        let kalker = self.mechanics.kalker();
-        let table = HertzTable::global();
-        if JAC {
-            let Ok(s) = table.shape(Dual64::new(a_curv, d_a), Dual64::new(b_curv, d_b)) else {
-                return w.outside_hertz();
-            };
-            let (mx, my, cc) = s.ellipse_factors(&self.material);
-            let k = s.hertz_constant(&self.material);
-            let h = (s.r_delta * s.curvature_sum).recip();
-            let kc = kalker.coefficients(mx, my);
-            let kc = [kc.c11, kc.c22, kc.c23, kc.c33];
-            (w.k, w.d_k, w.mx, w.d_mx, w.my, w.d_my) = (k.re, k.eps, mx.re, mx.eps, my.re, my.eps);
-            (w.cc, w.d_cc, w.h) = (cc.re, cc.eps, h.re);
-            w.kc = kc.map(|v| v.re);
-            w.d_kc = kc.map(|v| v.eps);
+        // Hertz's shape and Kalker's coefficients, with their y-derivatives
+        let shape: [(f64, f64); 9] = if JAC {
+            match self.contact_shape(Dual64::new(a_curv, d_a), Dual64::new(b_curv, d_b)) {
+                Some(v) => v.map(|d| (d.re, d.eps)),
+                None => return w.outside_hertz(),
+            }
         } else {
-            let Ok(s) = table.shape(a_curv, b_curv) else {
-                return w.outside_hertz();
-            };
-            (w.mx, w.my, w.cc) = s.ellipse_factors(&self.material);
-            w.k = s.hertz_constant(&self.material);
-            w.h = (s.r_delta * s.curvature_sum).recip();
-            let kc = kalker.coefficients(w.mx, w.my);
-            w.kc = [kc.c11, kc.c22, kc.c23, kc.c33];
-        }
+            match self.contact_shape(a_curv, b_curv) {
+                Some(v) => v.map(|v| (v, 0.0)),
+                None => return w.outside_hertz(),
+            }
+        };
+        let [k, mx, my, cc, h, c11, c22, c23, c33] = shape;
+        (w.k, w.d_k, w.mx, w.d_mx, w.my, w.d_my) = (k.0, k.1, mx.0, mx.1, my.0, my.1);
+        (w.cc, w.d_cc, w.h) = (cc.0, cc.1, h.0);
+        w.kc = [c11.0, c22.0, c23.0, c33.0];
+        w.d_kc = [c11.1, c22.1, c23.1, c33.1];
         w
+    }
+
+    /// At the relative curvatures A, B: Hertz's constant K_H, ellipse factors m_x, m_y, c,
+    /// h = 1/(r_δ (A+B)), and Kalker's C11, C22, C23, C33 at the ellipse's a/b = m_x/m_y;
+    /// `None` outside Hertz theory.
+    fn contact_shape<D: DualNum<Primitive = f64> + Copy>(&self, a: D, b: D) -> Option<[D; 9]> {
+        let s = HertzTable::global().shape(a, b).ok()?;
+        let (mx, my, cc) = s.ellipse_factors(&self.material);
+        let k = s.hertz_constant(&self.material);
+        let h = (s.r_delta * s.curvature_sum).recip();
+        let kc = self.mechanics.kalker().coefficients(mx, my);
+        Some([k, mx, my, cc, h, kc.c11, kc.c22, kc.c23, kc.c33])
     }
 
     /// The outputs, and with `JAC` their partials row-major `NOUT × NIN` in `jac` (every
@@ -436,7 +441,8 @@ impl WheelsetContactFn {
                 {
                     let c2 = semi_a * semi_b;
                     let ellipse = Ellipse {
-                        c2,
+                        a: semi_a,
+                        b: semi_b,
                         c2_n: 2.0 * c2 * alpha_n / alpha,
                         c2_y: alpha * alpha * (wi.d_mx * wi.my + wi.mx * wi.d_my)
                             + 2.0 * c2 * alpha_y / alpha,
@@ -600,10 +606,11 @@ impl Wheel {
     }
 }
 
-/// The contact ellipse as the creep law sees it: c² = ab with its partials in N and in y at
-/// fixed N, Kalker's coefficients with their y-derivatives, the shear modulus.
+/// The contact ellipse as the creep law sees it: its semi-axes, c² = ab's partials in N and in
+/// y at fixed N, Kalker's coefficients with their y-derivatives, the shear modulus.
 struct Ellipse {
-    c2: f64,
+    a: f64,
+    b: f64,
     c2_n: f64,
     c2_y: f64,
     kc: [f64; 4],
@@ -623,12 +630,10 @@ fn creep_law<const JAC: bool>(
 ) -> ([f64; 3], [[f64; 5]; 3]) {
     let [c11, c22, c23, c33] = e.kc;
     let g = e.shear;
-    let c2 = e.c2;
+    let f = KalkerCoefficients { c11, c22, c23, c33 }.dimensional(e.a, e.b, g);
+    let (f11, f22, f23, f33) = (f.f11, f.f22, f.f23, f.f33);
+    let c2 = e.a * e.b;
     let c1 = c2.sqrt();
-    let f11 = c2 * c11 * g;
-    let f22 = c2 * c22 * g;
-    let f23 = c2 * c1 * c23 * g;
-    let f33 = c2 * c2 * c33 * g;
     let [kx, ky, sp] = xi;
     let spin = law != Law::JohnsonVermeulen;
     let fx0 = -f11 * kx;
