@@ -723,9 +723,10 @@ pub struct WheelsetContactFn {
     pub speed: f64,
     /// Spin of the wheelset about its axle [rad/s].
     pub spin: f64,
-    /// The inputs that vary in the model; the partials with respect to the others (constant
-    /// in the graph, so never asked for) are reported as zero and not computed (the rows of
-    /// partials are only as wide as the varying inputs).
+    /// The inputs that vary in the model. The partials with respect to the others (constant
+    /// in the graph, so never read) are not needed: the generic kernel's gradient is only as
+    /// wide as the varying inputs and reports the others as zero; the hand-derived kernel,
+    /// which follows each partial's own inputs, computes them all.
     pub varying: [bool; NIN],
 }
 
@@ -1015,8 +1016,8 @@ impl ExternalFn for WheelsetContactFn {
         let xs: [f64; NIN] = std::array::from_fn(|i| x[i]);
         if self.has_hand_derived() {
             match jac {
-                None => self.hand_derived::<false, 1>(&xs, out, &mut [], false),
-                Some(j) => self.hand_derived_rows(&xs, out, j, true),
+                None => self.hand_derived::<false>(&xs, out, &mut [], false),
+                Some(j) => self.hand_derived::<true>(&xs, out, j, true),
             }
         } else {
             self.eval_generic(&xs, out, jac);
@@ -1028,7 +1029,7 @@ impl ExternalFn for WheelsetContactFn {
             // a model's Jacobian reads the generalised forces' rows only, unless other
             // outputs enter its right-hand side
             let channels = rows[output::WHEEL..].iter().fold(false, |a, r| a | r);
-            self.hand_derived_rows(&xs, out, jac, channels);
+            self.hand_derived::<true>(&xs, out, jac, channels);
         } else {
             self.eval(x, out, Some(jac));
         }
@@ -1036,16 +1037,6 @@ impl ExternalFn for WheelsetContactFn {
 }
 
 impl WheelsetContactFn {
-    /// The hand-derived kernel with partials, in rows as wide as the varying inputs (with
-    /// the sink entry): 8 for the 7 of a track-following wheelset.
-    fn hand_derived_rows(&self, x: &[f64; NIN], out: &mut [f64], jac: &mut [f64], channels: bool) {
-        if self.varying_count() <= 7 {
-            self.hand_derived::<true, 8>(x, out, jac, channels);
-        } else {
-            self.hand_derived::<true, 12>(x, out, jac, channels);
-        }
-    }
-
     /// [`ExternalFn::eval`] by the generic kernel ([`Self::outputs`]), for every
     /// configuration.
     fn eval_generic(&self, xs: &[f64; NIN], out: &mut [f64], jac: Option<&mut [f64]>) {
@@ -1256,35 +1247,16 @@ mod tests {
                         let (mut oh, mut jh) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
                         let mut ov = [0.0; NOUT];
                         f.eval_generic(&x, &mut og, Some(&mut jg));
-                        f.hand_derived::<true, 12>(&x, &mut oh, &mut jh, true);
-                        f.hand_derived::<false, 1>(&x, &mut ov, &mut [], false);
+                        f.hand_derived::<true>(&x, &mut oh, &mut jh, true);
+                        f.hand_derived::<false>(&x, &mut ov, &mut [], false);
                         // the generalised forces' rows alone, the same
                         let mut jf = vec![f64::NAN; NOUT * NIN];
-                        f.hand_derived::<true, 12>(&x, &mut [0.0; NOUT], &mut jf, false);
+                        f.hand_derived::<true>(&x, &mut [0.0; NOUT], &mut jf, false);
                         assert_eq!(jf[..6 * NIN], jh[..6 * NIN]);
                         assert!(
                             jf[6 * NIN..].iter().all(|v| v.is_nan()),
                             "other rows untouched"
                         );
-                        // rows over the varying inputs only: the same partials, zero for
-                        // the others
-                        let mut narrow = kernel(elastic, 0.0);
-                        (narrow.mechanics, narrow.creep_forces, narrow.creep_scale) =
-                            (f.mechanics.clone(), creep_forces, scale);
-                        for i in [input::Z, input::Z_DOT, input::X_DOT, input::PITCH_DOT] {
-                            narrow.varying[i] = false;
-                        }
-                        let mut jn = vec![f64::NAN; NOUT * NIN];
-                        narrow.hand_derived::<true, 8>(&x, &mut [0.0; NOUT], &mut jn, true);
-                        for (k, (a, b)) in jn.iter().zip(&jh).enumerate() {
-                            let m = k % NIN;
-                            let expected = if narrow.varying[m] { *b } else { 0.0 };
-                            assert!(
-                                *a == expected,
-                                "elastic {elastic}, {law:?}, y {y}: narrow ∂{}/∂{m}: {a} vs {expected}",
-                                k / NIN
-                            );
-                        }
                         let case = format!(
                             "elastic {elastic}, {law:?}, creep {creep_forces}, y {y}, scale {scale}"
                         );

@@ -25,60 +25,102 @@ use crate::contact::element::{PACKED, packed_wheel};
 use crate::contact::hertz::HertzTable;
 use crate::contact::kalker::KalkerCoefficients;
 
-/// A row of partials over the varying inputs, compact (`Columns`), `W` wide.
-type Row<const W: usize> = [f64; W];
+/// The partials of a contact quantity in the contact's intermediates: the normal load N, the
+/// creepages ξx, ξy, φ, and directly (at fixed load and creepages) the lateral displacement
+/// y and the roll. [`Chain::expand`] turns them into partials in the inputs.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sens {
+    n: f64,
+    xi_x: f64,
+    xi_y: f64,
+    spin: f64,
+    y: f64,
+    roll: f64,
+}
 
-/// Where each input's partial goes in a compact row: the varying inputs in order, the others
-/// all to the last entry, a sink never read.
-type Columns = [usize; NIN];
-
-/// The compact columns of rows `W` wide; `W` must exceed the number of varying inputs (the
-/// value-only kernel, which has no rows, takes `W` = 1: everything in the sink).
-fn columns<const W: usize>(varying: &[bool; NIN]) -> Columns {
-    let mut p = [W - 1; NIN];
-    let mut n = 0;
-    for (m, v) in varying.iter().enumerate() {
-        if *v {
-            p[m] = n.min(W - 1);
-            n += 1;
+impl Sens {
+    /// Direct partials in y alone.
+    fn in_y(y: f64) -> Self {
+        Self {
+            y,
+            ..Self::default()
         }
     }
-    debug_assert!(W == 1 || n < W, "{n} varying inputs in rows {W} wide");
-    p
-}
 
-/// A row with `v` in column `i`.
-#[inline]
-fn unit<const W: usize>(i: usize, v: f64) -> Row<W> {
-    let mut r = [0.0; W];
-    r[i] = v;
-    r
-}
+    /// `a s + b t`.
+    #[inline]
+    fn lin(a: f64, s: &Self, b: f64, t: &Self) -> Self {
+        Self {
+            n: a * s.n + b * t.n,
+            xi_x: a * s.xi_x + b * t.xi_x,
+            xi_y: a * s.xi_y + b * t.xi_y,
+            spin: a * s.spin + b * t.spin,
+            y: a * s.y + b * t.y,
+            roll: a * s.roll + b * t.roll,
+        }
+    }
 
-/// `a x + b y`.
-#[inline]
-fn lin<const W: usize>(a: f64, x: &Row<W>, b: f64, y: &Row<W>) -> Row<W> {
-    std::array::from_fn(|k| a * x[k] + b * y[k])
-}
+    /// `a s`.
+    #[inline]
+    fn scale(a: f64, s: &Self) -> Self {
+        Self::lin(a, s, 0.0, &Self::default())
+    }
 
-/// `y += a x`.
-#[inline]
-fn axpy<const W: usize>(y: &mut Row<W>, a: f64, x: &Row<W>) {
-    for k in 0..W {
-        y[k] += a * x[k];
+    /// From a creep law's partials in (N, y at fixed N, ξx, ξy, φ), of creepages scaled by `k`.
+    #[inline]
+    fn of_law(p: &[f64; 5], k: f64) -> Self {
+        Self {
+            n: p[0],
+            y: p[1],
+            xi_x: k * p[2],
+            xi_y: k * p[3],
+            spin: k * p[4],
+            roll: 0.0,
+        }
     }
 }
 
-/// Row `k` of the full `NOUT × NIN` partials from its compact row (zero for the inputs that
-/// do not vary).
-#[inline]
-fn put<const W: usize>(jac: &mut [f64], k: usize, row: &Row<W>, p: &Columns) {
-    let mut r = *row;
-    r[W - 1] = 0.0;
-    let dst = &mut jac[k * NIN..(k + 1) * NIN];
-    for m in 0..NIN {
-        dst[m] = r[p[m]];
+/// The partials of a contact's intermediates in the inputs, each in the few inputs it
+/// depends on.
+#[derive(Debug, Clone, Copy, Default)]
+struct Chain {
+    /// ∂N/∂(y, z, roll, load).
+    n: [f64; 4],
+    /// ∂ξx/∂(y, ẋ, θ̇, ψ̇).
+    xi_x: [f64; 4],
+    /// ∂ξy/∂(y, ψ, ẏ, ż, φ̇).
+    xi_y: [f64; 5],
+    /// ∂φ/∂(y, roll, θ̇, ψ̇).
+    spin: [f64; 4],
+}
+
+impl Chain {
+    /// The partials in the inputs of a quantity whose partials in the intermediates are `s`.
+    #[inline]
+    fn expand(&self, s: &Sens) -> [f64; NIN] {
+        let (n, x, y, p) = (&self.n, &self.xi_x, &self.xi_y, &self.spin);
+        let mut r = [0.0; NIN];
+        r[input::Y] = s.n * n[0] + s.xi_x * x[0] + s.xi_y * y[0] + s.spin * p[0] + s.y;
+        r[input::Z] = s.n * n[1];
+        r[input::ROLL] = s.n * n[2] + s.spin * p[1] + s.roll;
+        r[input::YAW] = s.xi_y * y[1];
+        r[input::Y_DOT] = s.xi_y * y[2];
+        r[input::Z_DOT] = s.xi_y * y[3];
+        r[input::ROLL_DOT] = s.xi_y * y[4];
+        r[input::X_DOT] = s.xi_x * x[1];
+        r[input::PITCH_DOT] = s.xi_x * x[2] + s.spin * p[2];
+        r[input::YAW_DOT] = s.xi_x * x[3] + s.spin * p[3];
+        r[input::LOAD] = s.n * n[3];
+        r
     }
+}
+
+/// The partials in the inputs of a sum over both contacts, of quantities whose partials in
+/// their contact's intermediates are `s[0]`, `s[1]`.
+#[inline]
+fn expand_both(chain: &[Chain; 2], s: [&Sens; 2]) -> [f64; NIN] {
+    let [a, b] = [chain[0].expand(s[0]), chain[1].expand(s[1])];
+    std::array::from_fn(|m| a[m] + b[m])
 }
 
 /// Taylor coefficients (−1)^k/(2k+1)! of sin x / x and (−1)^k/(2k)! of cos x in x², k ≤ 10.
@@ -258,30 +300,20 @@ impl WheelsetContactFn {
         Some([k, mx, my, cc, h, kc.c11, kc.c22, kc.c23, kc.c33])
     }
 
-    /// The outputs, and with `JAC` their partials row-major `NOUT × NIN` in `jac` (every
-    /// input, varying or not): those of the generalised forces, and with `channel_rows` those
+    /// The outputs, and with `JAC` their partials row-major `NOUT × NIN` in `jac`, in every
+    /// input (varying or not): those of the generalised forces, and with `channel_rows` those
     /// of every other output (else left as they were).
-    pub(super) fn hand_derived<const JAC: bool, const W: usize>(
+    ///
+    /// The partials go through the contact's intermediates: each quantity's partials in the
+    /// load, the creepages, y and the roll ([`Sens`]), expanded by the intermediates' own
+    /// partials in the inputs ([`Chain`]).
+    pub(super) fn hand_derived<const JAC: bool>(
         &self,
         x: &[f64; NIN],
         out: &mut [f64],
         jac: &mut [f64],
         channel_rows: bool,
     ) {
-        let cols = columns::<W>(&self.varying);
-        let [
-            col_y,
-            col_z,
-            col_roll,
-            col_yaw,
-            col_ydot,
-            col_zdot,
-            col_rolldot,
-            col_xdot,
-            col_pitchdot,
-            col_yawdot,
-            col_load,
-        ] = cols;
         let law = self.hand_law().unwrap_or(Law::Linear);
         let [
             y_r,
@@ -321,7 +353,7 @@ impl WheelsetContactFn {
         }
         let mut normal = [0.0; 2];
         let mut u = [0.0; 2];
-        let mut g_normal = [[0.0; 4]; 2]; // ∂/∂(y, z, roll, Q)
+        let mut chain = [Chain::default(); 2];
         if self.elastic {
             for i in 0..2 {
                 let v = approach[i];
@@ -331,7 +363,7 @@ impl WheelsetContactFn {
                     if JAC {
                         let s = 1.5 * w[i].k * v.sqrt();
                         let g = &g_approach[i];
-                        g_normal[i] = [s * g[0] + pow15(v) * w[i].d_k, s * g[1], s * g[2], 0.0];
+                        chain[i].n = [s * g[0] + pow15(v) * w[i].d_k, s * g[1], s * g[2], 0.0];
                     }
                 }
             }
@@ -352,7 +384,7 @@ impl WheelsetContactFn {
                 });
                 for i in 0..2 {
                     let j = &j[i * 7..i * 7 + 7];
-                    g_normal[i] = [
+                    chain[i].n = [
                         j[1] * dd[0].0
                             + j[2] * dd[1].0
                             + j[3] * w[0].d_k
@@ -376,52 +408,52 @@ impl WheelsetContactFn {
         let ks = self.creep_scale;
         let g_shear = self.mechanics.material().shear;
         let mut force = [0.0; 6];
-        let mut g_force = [[0.0; W]; 6];
+        // the generalised forces' partials in each contact's intermediates
+        let mut s_force = [[Sens::default(); 6]; 2];
         let mut fy_sum = 0.0;
-        let mut g_fy_sum = [0.0; W];
         for i in 0..2 {
             let wi = &w[i];
+            let ch = &mut chain[i];
             let si = if i == 0 { 1.0 } else { -1.0 };
             let (r, l, sg, cg) = (wi.r, wi.l, wi.sg, wi.cg);
             let n = normal[i];
-            let g_n = {
-                let g = &g_normal[i];
-                let mut row = [0.0; W];
-                (row[col_y], row[col_z], row[col_roll], row[col_load]) = (g[0], g[1], g[2], g[3]);
-                row
-            };
             let vx = xdot + v - omega_y * r - psidot * l;
             let vy = ydot + omega_x * r;
             let vz = zdot + phidot * l;
             let xi_x = vx * inv_v;
             let xi_y = (vy * cg + vz * sg * si) * inv_v;
             let spin = (omega_y * sg * (-si) + omega_z * cg) * inv_v;
-            let mut g_xi_x = [0.0; W];
-            let mut g_xi_y = [0.0; W];
-            let mut g_spin = [0.0; W];
             if JAC {
-                g_xi_x[col_xdot] = inv_v;
-                g_xi_x[col_pitchdot] = -r * inv_v;
-                g_xi_x[col_yawdot] = -l * inv_v;
-                g_xi_x[col_y] = -(omega_y * wi.d_r + psidot * wi.d_l) * inv_v;
-                g_xi_y[col_ydot] = cg * inv_v;
-                g_xi_y[col_rolldot] = (r * cg + l * sg * si) * inv_v;
-                g_xi_y[col_yaw] = -om * r * cg * inv_v;
-                g_xi_y[col_zdot] = sg * si * inv_v;
-                g_xi_y[col_y] = (omega_x * wi.d_r * cg
-                    + vy * wi.d_cg
-                    + si * (phidot * wi.d_l * sg + vz * wi.d_sg))
-                    * inv_v;
-                g_spin[col_pitchdot] = -si * sg * inv_v;
-                g_spin[col_yawdot] = cg * inv_v;
-                g_spin[col_roll] = om * cg * inv_v;
-                g_spin[col_y] = (-si * omega_y * wi.d_sg + omega_z * wi.d_cg) * inv_v;
+                ch.xi_x = [
+                    -(omega_y * wi.d_r + psidot * wi.d_l) * inv_v,
+                    inv_v,
+                    -r * inv_v,
+                    -l * inv_v,
+                ];
+                ch.xi_y = [
+                    (omega_x * wi.d_r * cg
+                        + vy * wi.d_cg
+                        + si * (phidot * wi.d_l * sg + vz * wi.d_sg))
+                        * inv_v,
+                    -om * r * cg * inv_v,
+                    cg * inv_v,
+                    sg * si * inv_v,
+                    (r * cg + l * sg * si) * inv_v,
+                ];
+                ch.spin = [
+                    (-si * omega_y * wi.d_sg + omega_z * wi.d_cg) * inv_v,
+                    om * cg * inv_v,
+                    -si * sg * inv_v,
+                    cg * inv_v,
+                ];
             }
+            let ch = &chain[i];
 
             // the ellipse and the creep law
             let (mut fx, mut fy, mut mz, mut semi_a, mut semi_b) = (0.0, 0.0, 0.0, 0.0, 0.0);
-            let (mut g_fx, mut g_fy, mut g_mz) = ([0.0; W], [0.0; W], [0.0; W]);
-            let (mut g_a, mut g_b) = ([0.0; W], [0.0; W]);
+            let (mut s_fx, mut s_fy, mut s_mz) =
+                (Sens::default(), Sens::default(), Sens::default());
+            let (mut s_a, mut s_b) = (Sens::default(), Sens::default());
             if n > 0.0 {
                 let alpha = (u[i] * wi.h).sqrt();
                 // α's partials in N and in y at fixed N, as for α = (c N)^{1/3}
@@ -430,10 +462,10 @@ impl WheelsetContactFn {
                 semi_a = wi.mx * alpha;
                 semi_b = wi.my * alpha;
                 if JAC && channel_rows {
-                    g_a = g_n.map(|d| d * wi.mx * alpha_n);
-                    g_a[col_y] += wi.mx * alpha_y + wi.d_mx * alpha;
-                    g_b = g_n.map(|d| d * wi.my * alpha_n);
-                    g_b[col_y] += wi.my * alpha_y + wi.d_my * alpha;
+                    s_a.n = wi.mx * alpha_n;
+                    s_a.y = wi.mx * alpha_y + wi.d_mx * alpha;
+                    s_b.n = wi.my * alpha_n;
+                    s_b.y = wi.my * alpha_y + wi.d_my * alpha;
                 }
                 let limit = self.friction * n;
                 let saturates = law != Law::Linear;
@@ -459,16 +491,11 @@ impl WheelsetContactFn {
                     );
                     (fx, fy, mz) = (f[0], f[1], f[2]);
                     if JAC {
-                        // ∇F = F_N ∇N + F_y e_y + k (F_ξx ∇ξx + F_ξy ∇ξy + F_φ ∇φ)
-                        let expand = |p: &[f64; 5]| {
-                            let mut g = g_n.map(|d| d * p[0]);
-                            g[col_y] += p[1];
-                            axpy(&mut g, ks * p[2], &g_xi_x);
-                            axpy(&mut g, ks * p[3], &g_xi_y);
-                            axpy(&mut g, ks * p[4], &g_spin);
-                            g
-                        };
-                        (g_fx, g_fy, g_mz) = (expand(&p[0]), expand(&p[1]), expand(&p[2]));
+                        (s_fx, s_fy, s_mz) = (
+                            Sens::of_law(&p[0], ks),
+                            Sens::of_law(&p[1], ks),
+                            Sens::of_law(&p[2], ks),
+                        );
                     }
                 }
             }
@@ -512,63 +539,65 @@ impl WheelsetContactFn {
             if !JAC {
                 continue;
             }
-            let mut g_fy_t = lin(cg, &g_fy, -sg * si, &g_n);
-            g_fy_t[col_y] += fy * wi.d_cg - n * wi.d_sg * si;
-            let mut g_fz_t = lin(sg * si, &g_fy, cg, &g_n);
-            g_fz_t[col_y] += fy * wi.d_sg * si + n * wi.d_cg;
-            // the arm's partials: in y and in the roll only
-            let (arm_y, arm_roll) = (-(wi.d_r - phi_r * wi.d_l), l);
-            axpy(&mut g_force[0], 1.0, &g_fx);
-            axpy(&mut g_force[1], 1.0, &g_fy_t);
-            axpy(&mut g_force[2], 1.0, &g_fz_t);
-            axpy(&mut g_force[3], l, &g_fz_t);
-            axpy(&mut g_force[3], -arm_z, &g_fy_t);
-            g_force[3][col_y] += fz_t * wi.d_l - fy_t * arm_y;
-            g_force[3][col_roll] -= fy_t * arm_roll;
-            axpy(&mut g_force[4], arm_z, &g_fx);
-            axpy(&mut g_force[4], -sg * si, &g_mz);
-            g_force[4][col_y] += fx * arm_y - mz * wi.d_sg * si;
-            g_force[4][col_roll] += fx * arm_roll;
-            axpy(&mut g_force[5], cg, &g_mz);
-            axpy(&mut g_force[5], -l, &g_fx);
-            g_force[5][col_y] += mz * wi.d_cg - fx * wi.d_l;
+            let s_n = Sens {
+                n: 1.0,
+                ..Sens::default()
+            };
+            let mut s_fy_t = Sens::lin(cg, &s_fy, -sg * si, &s_n);
+            s_fy_t.y += fy * wi.d_cg - n * wi.d_sg * si;
+            let mut s_fz_t = Sens::lin(sg * si, &s_fy, cg, &s_n);
+            s_fz_t.y += fy * wi.d_sg * si + n * wi.d_cg;
+            // the arm's partial in y (in the roll: l)
+            let arm_y = -(wi.d_r - phi_r * wi.d_l);
+            let mut s_mx = Sens::lin(l, &s_fz_t, -arm_z, &s_fy_t);
+            s_mx.y += fz_t * wi.d_l - fy_t * arm_y;
+            s_mx.roll -= fy_t * l;
+            let mut s_my = Sens::lin(arm_z, &s_fx, -sg * si, &s_mz);
+            s_my.y += fx * arm_y - mz * wi.d_sg * si;
+            s_my.roll += fx * l;
+            let mut s_mz_w = Sens::lin(cg, &s_mz, -l, &s_fx);
+            s_mz_w.y += mz * wi.d_cg - fx * wi.d_l;
+            s_force[i] = [s_fx, s_fy_t, s_fz_t, s_mx, s_my, s_mz_w];
             if !channel_rows {
                 continue;
             }
-            axpy(&mut g_fy_sum, 1.0, &g_fy_t);
-            let g_y_force = g_fy_t.map(|d| -d * si);
-            let g_yq = if q_force > Q_SMALL {
-                lin(1.0 / q_clamped, &g_y_force, -yq / q_clamped, &g_fz_t)
+            let s_y_force = Sens::scale(-si, &s_fy_t);
+            let s_yq = if q_force > Q_SMALL {
+                Sens::lin(1.0 / q_clamped, &s_y_force, -yq / q_clamped, &s_fz_t)
             } else {
-                g_y_force.map(|d| d / Q_SMALL)
+                Sens::scale(1.0 / Q_SMALL, &s_y_force)
             };
-            let mut g_approach_row = [0.0; W];
-            (
-                g_approach_row[col_y],
-                g_approach_row[col_z],
-                g_approach_row[col_roll],
-            ) = (g_approach[i][0], g_approach[i][1], g_approach[i][2]);
+            let unit = |set: fn(&mut Sens)| {
+                let mut s = Sens::default();
+                set(&mut s);
+                s
+            };
             let rows = [
-                g_n,
-                g_fx,
-                g_fy,
-                g_mz,
-                g_xi_x,
-                g_xi_y,
-                g_spin,
-                g_y_force,
-                g_fz_t,
-                g_yq,
-                unit(col_y, wi.d_r),
-                unit(col_y, wi.d_gamma),
-                unit(col_y, wi.d_yc),
-                g_a,
-                g_b,
-                g_approach_row,
+                s_n,
+                s_fx,
+                s_fy,
+                s_mz,
+                unit(|s| s.xi_x = 1.0),
+                unit(|s| s.xi_y = 1.0),
+                unit(|s| s.spin = 1.0),
+                s_y_force,
+                s_fz_t,
+                s_yq,
+                Sens::in_y(wi.d_r),
+                Sens::in_y(wi.d_gamma),
+                Sens::in_y(wi.d_yc),
+                s_a,
+                s_b,
             ];
-            for (q, row) in rows.iter().enumerate() {
-                put(jac, base + q, row, &cols);
+            for (q, s) in rows.iter().enumerate() {
+                jac[(base + q) * NIN..(base + q + 1) * NIN].copy_from_slice(&ch.expand(s));
             }
+            // the approach, before the load
+            let mut g = [0.0; NIN];
+            (g[input::Y], g[input::Z], g[input::ROLL]) =
+                (g_approach[i][0], g_approach[i][1], g_approach[i][2]);
+            let q = base + rows.len();
+            jac[q * NIN..(q + 1) * NIN].copy_from_slice(&g);
         }
         out[..6].copy_from_slice(&force);
         out[output::SUM_Y] = -fy_sum;
@@ -577,13 +606,16 @@ impl WheelsetContactFn {
         out[output::HERTZ_CONSTANT] = w[0].k;
         out[output::HERTZ_CONSTANT + 1] = w[1].k;
         if JAC {
-            for (k, row) in g_force.iter().enumerate() {
-                put(jac, k, row, &cols);
+            for k in 0..6 {
+                let row = expand_both(&chain, [&s_force[0][k], &s_force[1][k]]);
+                jac[k * NIN..(k + 1) * NIN].copy_from_slice(&row);
             }
         }
         if JAC && channel_rows {
             let k = output::SUM_Y;
-            put(jac, k, &g_fy_sum.map(|d| -d), &cols);
+            let s_sum = [0, 1].map(|i| Sens::scale(-1.0, &s_force[i][1]));
+            let row = expand_both(&chain, [&s_sum[0], &s_sum[1]]);
+            jac[k * NIN..(k + 1) * NIN].copy_from_slice(&row);
             // the rows of quantities of y alone
             jac[output::ROLL_TABLE * NIN..].fill(0.0);
             jac[output::ROLL_TABLE * NIN + input::Y] = d_roll;
