@@ -297,6 +297,7 @@ impl WheelsetContactFn {
     }
 
     /// Wheel `i`'s geometry and Hertz shape.
+    #[inline]
     fn wheel<const JAC: bool>(
         &self,
         i: usize,
@@ -528,8 +529,16 @@ impl WheelsetContactFn {
             let ellipse = Ellipse {
                 a: semi_a,
                 b: semi_b,
-                c2_n: 2.0 * c2 * alpha_n / alpha,
-                c2_y: alpha * alpha * (w.d_mx * w.my + w.mx * w.d_my) + 2.0 * c2 * alpha_y / alpha,
+                c2_n: if JAC {
+                    2.0 * c2 * alpha_n / alpha
+                } else {
+                    ZERO
+                },
+                c2_y: if JAC {
+                    alpha * alpha * (w.d_mx * w.my + w.mx * w.d_my) + 2.0 * c2 * alpha_y / alpha
+                } else {
+                    ZERO
+                },
                 kc: w.kc,
                 d_kc: w.d_kc,
                 shear: self.mechanics.material().shear,
@@ -708,6 +717,7 @@ struct Ellipse {
 /// Kalker's linear law (`ContactMechanics::creep_forces_with_coefficients`), optionally
 /// saturated at the friction limit μN: [Fx, Fy, Mz] from the (scaled) creepages `xi`, and
 /// with `JAC` their partials in (N, y at fixed N, ξx, ξy, φ).
+#[inline]
 fn creep_law<const JAC: bool>(
     law: Law,
     e: &Ellipse,
