@@ -168,17 +168,22 @@ const SIN_COS_TAYLOR: ([f64; 11], [f64; 11]) = {
 /// flange angles of common profiles).
 const SIN_COS_RANGE: f64 = 1.25;
 
-/// sin and cos of a contact angle: for |γ| ≤ 1.25 rad their Taylor polynomials in γ² to
-/// degree 21 and 20 (the next terms are below 1e-18 there), to a few ulps of the library's
-/// (a test checks), about a fifth of its instructions; other angles go to `f64::sin_cos`.
+/// sin and cos of both wheels' contact angles: for |γ| ≤ 1.25 rad their Taylor polynomials
+/// in γ² to degree 21 and 20 (the next terms are below 1e-18 there), to a few ulps of the
+/// library's (a test checks), about a fifth of its instructions; if either angle is wider,
+/// both go to `f64::sin_cos`.
 #[inline]
-fn sin_cos_angle(x: f64) -> (f64, f64) {
-    if !(x.abs() <= SIN_COS_RANGE) {
-        return x.sin_cos();
+fn sin_cos_angle(x: Pair) -> (Pair, Pair) {
+    let range = Pair::splat(SIN_COS_RANGE);
+    let (x0, x1) = (x.lane(0), x.lane(1));
+    if !(x0.abs() <= SIN_COS_RANGE && x1.abs() <= SIN_COS_RANGE) {
+        let [(s0, c0), (s1, c1)] = [x0.sin_cos(), x1.sin_cos()];
+        return (Pair::new(s0, s1), Pair::new(c0, c1));
     }
+    debug_assert!(x.le(range) == Mask::splat(true));
     let (ks, kc) = &SIN_COS_TAYLOR;
     let x2 = x * x;
-    let (mut s, mut c) = (ks[10], kc[10]);
+    let (mut s, mut c) = (Pair::splat(ks[10]), Pair::splat(kc[10]));
     for k in (0..10).rev() {
         s = s * x2 + ks[k];
         c = c * x2 + kc[k];
@@ -191,19 +196,24 @@ fn sin_cos_angle(x: f64) -> (f64, f64) {
 fn contact_angle_sine_and_cosine_match_the_library() {
     for i in -2600..=2600 {
         let x = f64::from(i) * 5e-4 + 1e-7;
-        let (s, c) = sin_cos_angle(x);
-        let (s0, c0) = x.sin_cos();
-        assert!(
-            (s - s0).abs() <= 3.0 * f64::EPSILON * s0.abs().max(1e-300),
-            "sin {x}: {s} vs {s0}"
-        );
-        assert!(
-            (c - c0).abs() <= 3.0 * f64::EPSILON * c0.abs(),
-            "cos {x}: {c} vs {c0}"
-        );
+        let (s, c) = sin_cos_angle(Pair::new(x, -0.5 * x));
+        for (lane, x) in [x, -0.5 * x].into_iter().enumerate() {
+            let (s0, c0) = x.sin_cos();
+            let (s, c) = (s.lane(lane), c.lane(lane));
+            assert!(
+                (s - s0).abs() <= 3.0 * f64::EPSILON * s0.abs().max(1e-300),
+                "sin {x}: {s} vs {s0}"
+            );
+            assert!(
+                (c - c0).abs() <= 3.0 * f64::EPSILON * c0.abs(),
+                "cos {x}: {c} vs {c0}"
+            );
+        }
     }
-    assert_eq!(sin_cos_angle(2.0), 2.0f64.sin_cos());
-    assert!(sin_cos_angle(f64::NAN).0.is_nan());
+    let (s, c) = sin_cos_angle(Pair::new(0.1, 2.0));
+    assert_eq!((s.lane(1), c.lane(1)), 2.0f64.sin_cos());
+    assert_eq!((s.lane(0), c.lane(0)), 0.1f64.sin_cos());
+    assert!(sin_cos_angle(Pair::new(0.1, f64::NAN)).0.lane(1).is_nan());
 }
 
 /// The creep laws the hand-derived kernel covers.
@@ -214,71 +224,36 @@ enum Law {
     ShenHedrickElkins,
 }
 
-/// A wheel's geometry and Hertz shape, each with its derivative in y (`d_…`): `Wheel<f64>`
-/// for one wheel, `Wheel<Pair>` for both (lanes: left, right).
+/// Both wheels' geometry and Hertz shape (lanes: left, right), each with its derivative in
+/// y (`d_…`).
 #[derive(Debug, Clone, Copy, Default)]
-struct Wheel<T> {
-    r: T,
-    d_r: T,
-    gamma: T,
-    d_gamma: T,
-    yc: T,
-    d_yc: T,
-    l: T,
-    d_l: T,
-    sg: T,
-    d_sg: T,
-    cg: T,
-    d_cg: T,
+struct Wheels {
+    r: Pair,
+    d_r: Pair,
+    gamma: Pair,
+    d_gamma: Pair,
+    yc: Pair,
+    d_yc: Pair,
+    l: Pair,
+    d_l: Pair,
+    sg: Pair,
+    d_sg: Pair,
+    cg: Pair,
+    d_cg: Pair,
     /// Hertz constant K_H, ellipse factors m_x, m_y, c (a = m_x (c N)^{1/3}) and
     /// h = 1/(r_δ (A+B)) (α² = h u).
-    k: T,
-    d_k: T,
-    mx: T,
-    d_mx: T,
-    my: T,
-    d_my: T,
-    cc: T,
-    d_cc: T,
-    h: T,
+    k: Pair,
+    d_k: Pair,
+    mx: Pair,
+    d_mx: Pair,
+    my: Pair,
+    d_my: Pair,
+    cc: Pair,
+    d_cc: Pair,
+    h: Pair,
     /// Kalker's C11, C22, C23, C33 at m_x/m_y.
-    kc: [T; 4],
-    d_kc: [T; 4],
-}
-
-impl Wheel<Pair> {
-    /// Both wheels in lanes. (From values in registers: writing lanes one by one into memory
-    /// and reading them back as pairs would stall the loads.)
-    #[inline]
-    fn both(w: &[Wheel<f64>; 2]) -> Self {
-        let [a, b] = w;
-        let p = Pair::new;
-        Self {
-            r: p(a.r, b.r),
-            d_r: p(a.d_r, b.d_r),
-            gamma: p(a.gamma, b.gamma),
-            d_gamma: p(a.d_gamma, b.d_gamma),
-            yc: p(a.yc, b.yc),
-            d_yc: p(a.d_yc, b.d_yc),
-            l: p(a.l, b.l),
-            d_l: p(a.d_l, b.d_l),
-            sg: p(a.sg, b.sg),
-            d_sg: p(a.d_sg, b.d_sg),
-            cg: p(a.cg, b.cg),
-            d_cg: p(a.d_cg, b.d_cg),
-            k: p(a.k, b.k),
-            d_k: p(a.d_k, b.d_k),
-            mx: p(a.mx, b.mx),
-            d_mx: p(a.d_mx, b.d_mx),
-            my: p(a.my, b.my),
-            d_my: p(a.d_my, b.d_my),
-            cc: p(a.cc, b.cc),
-            d_cc: p(a.d_cc, b.d_cc),
-            h: p(a.h, b.h),
-            kc: std::array::from_fn(|j| p(a.kc[j], b.kc[j])),
-            d_kc: std::array::from_fn(|j| p(a.d_kc[j], b.d_kc[j])),
-        }
-    }
+    kc: [Pair; 4],
+    d_kc: [Pair; 4],
 }
 
 impl WheelsetContactFn {
@@ -296,40 +271,40 @@ impl WheelsetContactFn {
         self.columns.tabulated.is_none() && self.normal_damping == 0.0 && self.hand_law().is_some()
     }
 
-    /// Wheel `i`'s geometry and Hertz shape.
+    /// Both wheels' geometry and Hertz shape.
     #[inline]
-    fn wheel<const JAC: bool>(
-        &self,
-        i: usize,
-        cols: &[(f64, f64); PACKED],
-        y_r: f64,
-    ) -> Wheel<f64> {
-        let b = packed_wheel(i);
-        let [
-            (r, d_r),
-            (gamma, d_gamma),
-            (yc, d_yc),
-            (ra, d_ra),
-            (rb, d_rb),
-        ] = std::array::from_fn(|k| cols[b + k]);
+    fn wheels<const JAC: bool>(&self, cols: &[(f64, f64); PACKED], y_r: f64) -> Wheels {
+        let base = [packed_wheel(0), packed_wheel(1)];
+        // column k of both wheels, and its slope
+        let col = |k: usize| {
+            let [a, b] = base.map(|b| cols[b + k]);
+            (Pair::new(a.0, b.0), Pair::new(a.1, b.1))
+        };
+        let [(r, d_r), (gamma, d_gamma), (yc, d_yc)] = [col(0), col(1), col(2)];
         let (sg, cg) = sin_cos_angle(gamma);
-        let (a_curv, d_a) = (ra * 0.5, d_ra * 0.5);
-        let (b_curv, d_b) = if rb * 0.5 > B_MIN {
-            (rb * 0.5, d_rb * 0.5)
-        } else {
-            (B_MIN, 0.0)
-        };
-        // Hertz's shape and Kalker's coefficients, with their y-derivatives; outside Hertz
-        // theory NaN (as the general kernel)
-        let shape: [(f64, f64); 9] = if JAC {
-            self.contact_shape(Dual64::new(a_curv, d_a), Dual64::new(b_curv, d_b))
-                .map_or([(f64::NAN, f64::NAN); 9], |v| v.map(|d| (d.re, d.eps)))
-        } else {
-            self.contact_shape(a_curv, b_curv)
-                .map_or([(f64::NAN, f64::NAN); 9], |v| v.map(|v| (v, 0.0)))
-        };
-        let [k, mx, my, cc, h, c11, c22, c23, c33] = shape;
-        Wheel {
+        // Hertz's shape and Kalker's coefficients wheel by wheel (table lookups), with their
+        // y-derivatives; outside Hertz theory NaN (as the general kernel)
+        let shape = base.map(|b| {
+            let [(ra, d_ra), (rb, d_rb)] = [cols[b + 3], cols[b + 4]];
+            let (a_curv, d_a) = (ra * 0.5, d_ra * 0.5);
+            let (b_curv, d_b) = if rb * 0.5 > B_MIN {
+                (rb * 0.5, d_rb * 0.5)
+            } else {
+                (B_MIN, 0.0)
+            };
+            if JAC {
+                self.contact_shape(Dual64::new(a_curv, d_a), Dual64::new(b_curv, d_b))
+                    .map_or([(f64::NAN, f64::NAN); 9], |v| v.map(|d| (d.re, d.eps)))
+            } else {
+                self.contact_shape(a_curv, b_curv)
+                    .map_or([(f64::NAN, f64::NAN); 9], |v| v.map(|v| (v, 0.0)))
+            }
+        });
+        let [k, mx, my, cc, h, c11, c22, c23, c33] = std::array::from_fn(|j| {
+            let [a, b] = [shape[0][j], shape[1][j]];
+            (Pair::new(a.0, b.0), Pair::new(a.1, b.1))
+        });
+        Wheels {
             r,
             d_r,
             gamma,
@@ -398,10 +373,7 @@ impl WheelsetContactFn {
         let [(roll_tab, d_roll), (z_tab, d_ztab)] = [packed[0], packed[1]];
         let dphi = phi_r - roll_tab;
         let dz = z_tab - z_r;
-        let w = Wheel::both(&[
-            self.wheel::<JAC>(0, &packed, y_r),
-            self.wheel::<JAC>(1, &packed, y_r),
-        ]);
+        let w = self.wheels::<JAC>(&packed, y_r);
         // the side: +1 left, −1 right
         let si = Pair::new(1.0, -1.0);
 
