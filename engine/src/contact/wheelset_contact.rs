@@ -23,6 +23,8 @@
 
 mod hand_derived;
 
+use self::hand_derived::Rows;
+
 use std::sync::Arc;
 
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
@@ -1016,8 +1018,8 @@ impl ExternalFn for WheelsetContactFn {
         let xs: [f64; NIN] = std::array::from_fn(|i| x[i]);
         if self.has_hand_derived() {
             match jac {
-                None => self.hand_derived::<false>(&xs, out, &mut [], false),
-                Some(j) => self.hand_derived::<true>(&xs, out, j, true),
+                None => self.hand_derived::<false>(&xs, out, &mut [], Rows::ALL),
+                Some(j) => self.hand_derived::<true>(&xs, out, j, Rows::ALL),
             }
         } else {
             self.eval_generic(&xs, out, jac);
@@ -1026,10 +1028,7 @@ impl ExternalFn for WheelsetContactFn {
     fn eval_rows(&self, x: &[f64], out: &mut [f64], jac: &mut [f64], rows: &[bool]) {
         if self.has_hand_derived() {
             let xs: [f64; NIN] = std::array::from_fn(|i| x[i]);
-            // a model's Jacobian reads the generalised forces' rows only, unless other
-            // outputs enter its right-hand side
-            let channels = rows[output::WHEEL..].iter().fold(false, |a, r| a | r);
-            self.hand_derived::<true>(&xs, out, jac, channels);
+            self.hand_derived::<true>(&xs, out, jac, Rows::asked(rows));
         } else {
             self.eval(x, out, Some(jac));
         }
@@ -1247,16 +1246,24 @@ mod tests {
                         let (mut oh, mut jh) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
                         let mut ov = [0.0; NOUT];
                         f.eval_generic(&x, &mut og, Some(&mut jg));
-                        f.hand_derived::<true>(&x, &mut oh, &mut jh, true);
-                        f.hand_derived::<false>(&x, &mut ov, &mut [], false);
+                        f.hand_derived::<true>(&x, &mut oh, &mut jh, Rows::ALL);
+                        f.hand_derived::<false>(&x, &mut ov, &mut [], Rows::ALL);
                         // the generalised forces' rows alone, the same
+                        // the rows asked for alone (the Corail's: lateral force, roll and
+                        // yaw moments), the same; the others untouched
                         let mut jf = vec![f64::NAN; NOUT * NIN];
-                        f.hand_derived::<true>(&x, &mut [0.0; NOUT], &mut jf, false);
-                        assert_eq!(jf[..6 * NIN], jh[..6 * NIN]);
-                        assert!(
-                            jf[6 * NIN..].iter().all(|v| v.is_nan()),
-                            "other rows untouched"
-                        );
+                        let mut asked = vec![false; NOUT];
+                        for k in [1, 3, 5] {
+                            asked[k] = true;
+                        }
+                        f.hand_derived::<true>(&x, &mut [0.0; NOUT], &mut jf, Rows::asked(&asked));
+                        for (k, (a, b)) in jf.chunks(NIN).zip(jh.chunks(NIN)).enumerate() {
+                            if asked[k] {
+                                assert_eq!(a, b, "row {k}");
+                            } else {
+                                assert!(a.iter().all(|v| v.is_nan()), "row {k} untouched");
+                            }
+                        }
                         let case = format!(
                             "elastic {elastic}, {law:?}, creep {creep_forces}, y {y}, scale {scale}"
                         );

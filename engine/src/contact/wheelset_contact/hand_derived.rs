@@ -256,6 +256,32 @@ struct Wheels {
     d_kc: [Pair; 4],
 }
 
+/// The rows of partials [`WheelsetContactFn::hand_derived`] computes: those of the
+/// generalised forces asked for (a model's Jacobian reads only those of its wheelset's
+/// degrees of freedom), and those of every other output or none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Rows {
+    pub(super) forces: [bool; 6],
+    pub(super) channels: bool,
+}
+
+impl Rows {
+    pub(super) const ALL: Self = Self {
+        forces: [true; 6],
+        channels: true,
+    };
+
+    /// From a mask over every output (`ExternalFn::eval_rows`).
+    pub(super) fn asked(rows: &[bool]) -> Self {
+        Self {
+            forces: std::array::from_fn(|k| rows[k]),
+            // a model's Jacobian reads the generalised forces' rows only, unless other
+            // outputs enter its right-hand side
+            channels: rows[output::WHEEL..].iter().fold(false, |a, r| a | r),
+        }
+    }
+}
+
 impl WheelsetContactFn {
     fn hand_law(&self) -> Option<Law> {
         match self.mechanics.law() {
@@ -344,14 +370,13 @@ impl WheelsetContactFn {
     }
 
     /// The outputs, and with `JAC` their partials row-major `NOUT × NIN` in `jac`, in every
-    /// input (varying or not): those of the generalised forces, and with `channel_rows` those
-    /// of every other output (else left as they were).
+    /// input (varying or not), in the `rows` asked for (the others are left as they were).
     pub(super) fn hand_derived<const JAC: bool>(
         &self,
         x: &[f64; NIN],
         out: &mut [f64],
         jac: &mut [f64],
-        channel_rows: bool,
+        rows: Rows,
     ) {
         let law = self.hand_law().unwrap_or(Law::Linear);
         let [
@@ -594,12 +619,15 @@ impl WheelsetContactFn {
             .iter()
             .enumerate()
         {
+            if !rows.forces[k] {
+                continue;
+            }
             let e = chain.expand(s);
             for (d, e) in jac[k * NIN..(k + 1) * NIN].iter_mut().zip(e) {
                 *d = e.sum();
             }
         }
-        if !channel_rows {
+        if !rows.channels {
             return;
         }
         let k = output::SUM_Y;
@@ -623,7 +651,7 @@ impl WheelsetContactFn {
             loaded.or_zero(w.my * alpha_y + w.d_my * alpha),
         );
         let one = Pair::splat(1.0);
-        let rows = [
+        let channel_rows = [
             s_n,
             s_fx,
             s_fy,
@@ -652,7 +680,7 @@ impl WheelsetContactFn {
         let mut g = [ZERO; NIN];
         (g[input::Y], g[input::Z], g[input::ROLL]) = (g_approach[0], g_approach[1], g_approach[2]);
         let approach_row = [g];
-        for (q, e) in rows
+        for (q, e) in channel_rows
             .iter()
             .map(|s| chain.expand(s))
             .chain(approach_row)
