@@ -8,8 +8,9 @@
 //! 80 per wheelset in the right-hand side, 490 in the Jacobian), and supplies its Jacobian
 //! block exactly. Two kernels compute it:
 //! - `hand_derived`, for profile-based Hertz contact without normal damping and Kalker's
-//!   linear law, saturated or not (most models): partials derived by hand, following which
-//!   inputs each quantity depends on, and only the rows the model's Jacobian reads
+//!   linear law, saturated or not (most models): partials derived by hand, through each
+//!   contact's intermediates (load, creepages) to the few inputs each depends on, both
+//!   contacts side by side in SIMD lanes, and only the rows the model's Jacobian reads
 //!   ([`ExternalFn::eval_rows`]);
 //! - the generic `WheelsetContactFn::outputs`, for every configuration (precomputed
 //!   mechanics tables, normal damping, FASTSIM, Polach): a forward-mode gradient ([`Grad`])
