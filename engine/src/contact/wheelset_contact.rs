@@ -1209,12 +1209,15 @@ mod tests {
             CreepLaw::JohnsonVermeulen,
             CreepLaw::ShenHedrickElkins,
         ];
-        // on the tread, on the flange root, one wheel nearly unloaded, fully saturated
-        let states: [(f64, f64, f64, f64); 4] = [
+        // on the tread, on the flange root, one wheel nearly unloaded, fully saturated, one
+        // wheel lifted (the kernel computes both wheels side by side: each takes its own
+        // branches)
+        let states: [(f64, f64, f64, f64); 5] = [
             (2.3e-3, 1e-5, 0.05, 1.0),
             (6.4e-3, -2e-5, -0.08, 1.0),
             (-4.1e-3, 3.5e-4, 0.02, 1.0),
             (1.2e-3, 5e-6, 0.6, 4.0),
+            (1.5e-3, 4e-3, 0.03, 1.0),
         ];
         let mut checked = 0;
         for elastic in [false, true] {
@@ -1242,6 +1245,14 @@ mod tests {
                             x[input::Z] = o[output::Z_TABLE] - 1.1e-4;
                         } else {
                             x[input::LOAD] = 110e3;
+                        }
+                        if roll_offset > 1e-3 {
+                            f.eval_generic(&x, &mut o, None);
+                            let loads = [0, 1].map(|i| o[wheel_output(i, "N")]);
+                            assert!(
+                                loads.iter().filter(|n| **n == 0.0).count() == 1,
+                                "one wheel lifted: {loads:?}"
+                            );
                         }
                         let (mut og, mut jg) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
                         let (mut oh, mut jh) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
@@ -1302,7 +1313,7 @@ mod tests {
                 }
             }
         }
-        assert_eq!(checked, 48);
+        assert_eq!(checked, 60);
     }
 
     #[test]
