@@ -1246,21 +1246,19 @@ mod tests {
                         } else {
                             x[input::LOAD] = 110e3;
                         }
+                        let (mut og, mut jg) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
+                        let (mut oh, mut jh) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
+                        let mut ov = [0.0; NOUT];
+                        f.eval_generic(&x, &mut og, Some(&mut jg));
                         if roll_offset > 1e-3 {
-                            f.eval_generic(&x, &mut o, None);
-                            let loads = [0, 1].map(|i| o[wheel_output(i, "N")]);
+                            let loads = [0, 1].map(|i| og[wheel_output(i, "N")]);
                             assert!(
                                 loads.iter().filter(|n| **n == 0.0).count() == 1,
                                 "one wheel lifted: {loads:?}"
                             );
                         }
-                        let (mut og, mut jg) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
-                        let (mut oh, mut jh) = ([0.0; NOUT], vec![0.0; NOUT * NIN]);
-                        let mut ov = [0.0; NOUT];
-                        f.eval_generic(&x, &mut og, Some(&mut jg));
                         f.hand_derived::<true>(&x, &mut oh, &mut jh, Rows::ALL);
                         f.hand_derived::<false>(&x, &mut ov, &mut [], Rows::ALL);
-                        // the generalised forces' rows alone, the same
                         // the rows asked for alone (the Corail's: lateral force, roll and
                         // yaw moments), the same; the others untouched
                         let mut jf = vec![f64::NAN; NOUT * NIN];

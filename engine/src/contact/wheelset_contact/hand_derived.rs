@@ -174,13 +174,11 @@ const SIN_COS_RANGE: f64 = 1.25;
 /// both go to `f64::sin_cos`.
 #[inline]
 fn sin_cos_angle(x: Pair) -> (Pair, Pair) {
-    let range = Pair::splat(SIN_COS_RANGE);
     let (x0, x1) = (x.lane(0), x.lane(1));
     if !(x0.abs() <= SIN_COS_RANGE && x1.abs() <= SIN_COS_RANGE) {
         let [(s0, c0), (s1, c1)] = [x0.sin_cos(), x1.sin_cos()];
         return (Pair::new(s0, s1), Pair::new(c0, c1));
     }
-    debug_assert!(x.le(range) == Mask::splat(true));
     let (ks, kc) = &SIN_COS_TAYLOR;
     let x2 = x * x;
     let (mut s, mut c) = (Pair::splat(ks[10]), Pair::splat(kc[10]));
@@ -226,7 +224,7 @@ enum Law {
 
 /// Both wheels' geometry and Hertz shape (lanes: left, right), each with its derivative in
 /// y (`d_…`).
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 struct Wheels {
     r: Pair,
     d_r: Pair,
