@@ -4,7 +4,7 @@
 #
 # Sources (every number below names one):
 # - [X]  DYTSI input validation/data/dytsi/cooperrider_transient_40ms.xml (DYTSI's
-#        inputTransient-Cooperrider.xml; = shared vehicle-parameters.md section 4): geometry,
+#        inputTransient-Cooperrider.xml; docs/sources.md [DYTSI]): geometry,
 #        suspension rates, speed, duration, starting values;
 # - [M]  DYTSI src/Models/CooperriderOrthogonalModel.cpp (commit 8c3d600): masses, inertias,
 #        attachment points of the springs and dampers, mu, G;
@@ -86,7 +86,7 @@ parameters:
   mu: 0.15                 # friction coefficient [M]
   G_dytsi: 2.1e11 / (2 * (1 - 0.27))   # Pa, DYTSI's shear modulus [M], 1.438e11 Pa. Its formula
                            #   has 1 - nu where E/(2(1 + nu)) = 8.27e10 Pa is the usual value
-                           #   (vehicle-parameters.md section 4 caveat). Used DELIBERATELY so
+                           #   (docs/sources.md [DYTSI]). Used DELIBERATELY so
                            #   that the creep forces are DYTSI's: with the tabulated C11..C23
                            #   they scale with G, so this model's creep coefficients are 1.74x
                            #   those of a steel contact with the same ellipse.

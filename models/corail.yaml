@@ -7,13 +7,15 @@
 # roll, pitch and yaw (3 x 5); four wheelsets in lateral, roll and yaw with the vertical
 # following the track (4 x 3) = 27.
 #
-# Where the numbers come from (shared reference vehicle-parameters.md, copied facts only):
-# - wheelsets: the seed's Table 1 (mass, inertias, r0 = 0.445 m);
+# Where the numbers come from (full citations in docs/sources.md):
+# - wheelsets: the seed's Table 1 (mass, inertias, r0 = 0.445 m) -- docs/sources.md [Touati 2018];
 # - the Y 32's frame mass and inertias, suspension rates, heights and spacings are not public
-#   (vehicle-parameters.md section 1): they are the documented substitutes of section 5, i.e.
-#   Manchester Benchmark Vehicle 1 (S. Iwnicki (1998), Manchester benchmarks for rail vehicle
-#   simulation, Vehicle System Dynamics 30(3-4):295-313, as transcribed; flagged "S" there);
-# - car body: MBV1 (32 t), consistent with the Corail's 42 t tare (section 3 mass check).
+#   (docs/sources.md [Corail public data]): they are substituted by Manchester Benchmark
+#   Vehicle 1 (S. Iwnicki (1998), Manchester benchmarks for rail vehicle simulation, Vehicle
+#   System Dynamics 30(3-4):295-313, Table 1, from public transcriptions not checked against
+#   the paper -- docs/sources.md [Iwnicki 1998]);
+# - car body: MBV1 (32 t), consistent with the Corail's 42 t tare (42 t less two MBV1 bogies
+#   leaves 29.5 t for the body; docs/sources.md [Iwnicki 1998]).
 # Nothing here is tuned to the seed's PSD peaks.
 #
 # Track: the seed's recording (Casablanca-Settat, km 53+250 to 55+000, 1750 m, alignment and
@@ -40,14 +42,14 @@ parameters:
   Iwz: 980                 # kg m^2, yaw
   r0: 0.445                # m, nominal rolling radius (also the axle height above rail)
 
-  # ---- bogie frame (MBV1 substitute, vehicle-parameters.md section 5)
+  # ---- bogie frame (MBV1 substitute, Iwnicki 1998 Table 1 -- docs/sources.md [Iwnicki 1998])
   m_f: 2615                # kg
   Ifx: 1722                # kg m^2
   Ify: 1476                # kg m^2
   Ifz: 3067                # kg m^2
   h_f: 0.60                # m, frame CoG above rail
 
-  # ---- car body (MBV1 substitute, vehicle-parameters.md section 5)
+  # ---- car body (MBV1 substitute, Iwnicki 1998 Table 1 -- docs/sources.md [Iwnicki 1998])
   m_c: 32000               # kg
   Icx: 56800               # kg m^2
   Icy: 1.97e6              # kg m^2
@@ -56,8 +58,8 @@ parameters:
 
   # ---- longitudinal and lateral geometry
   a: 19.0 / 2              # m, half bogie-centre distance: 19.00 m, Corail Vu 75-78
-                           #   (French Wikipedia, vehicle-parameters.md section 1) = MBV1
-  c: 2.56 / 2              # m, half wheelbase: 2.56 m, Y 30/Y 32 family (section 1, "T") = MBV1
+                           #   (docs/sources.md [Corail public data]) = MBV1
+  c: 2.56 / 2              # m, half wheelbase: 2.56 m, Y 30/Y 32 family (unverified) = MBV1
   b1: 1.0                  # m, lateral semi-spacing of the primary suspension (MBV1)
   b2: 1.0                  # m, lateral semi-spacing of the secondary suspension (MBV1)
   h2: 0.8275               # m, secondary suspension height above rail (MBV1)
@@ -84,7 +86,7 @@ parameters:
   # ---- track and contact (seed section 2; EN 13715 wheelset, 1360 mm flange backs)
   gauge: 1.435             # m
   flange_back: 1.360       # m
-  friction: 0.4            # wheel-rail friction for the Nadal limit (contact-mechanics.md section 6)
+  friction: 0.4            # wheel-rail friction for the Nadal limit (dry rail, docs/sources.md [Johnson 1985])
 
 speed: V
 
@@ -254,7 +256,7 @@ analysis:
       - {name: front.ws2, y_left: front.contact2.left.Y, q_left: front.contact2.left.N, y_right: front.contact2.right.Y, q_right: front.contact2.right.N}
       - {name: rear.ws1, y_left: rear.contact1.left.Y, q_left: rear.contact1.left.N, y_right: rear.contact1.right.Y, q_right: rear.contact1.right.N}
       - {name: rear.ws2, y_left: rear.contact2.left.Y, q_left: rear.contact2.left.N, y_right: rear.contact2.right.Y, q_right: rear.contact2.right.N}
-  # the seed's PSD peaks (section 4, figures 28-32; vehicle-parameters.md section 2)
+  # the seed's PSD peaks (section 4, figures 28-32; docs/sources.md [Touati 2018])
   references:
     - {label: wheelset lateral, channel: ws_ay, values: {seed model: 4.38, seed measurement: 4.93},
        source: "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7), section 4 (figures 28-32)"}
@@ -266,9 +268,9 @@ analysis:
        source: "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7), section 4 (figures 28-32)"}
   report_notes:
     - "Suspension, frame and car-body data are the documented Manchester Benchmark Vehicle 1
-      substitutes (vehicle-parameters.md section 5): no Y 32 data are public. Modes set by the
-      suspension (bogie bounce near 7.5 Hz, car-body bounce near 1.1 Hz; vehicle-parameters.md
-      section 6) follow from those substitutes, not from the Y 32."
+      substitutes (Iwnicki 1998, Table 1, as transcribed; docs/sources.md): no Y 32 data are
+      public. Modes set by the suspension (bogie bounce near 7.5 Hz, car-body bounce near
+      1.1 Hz, estimated from those values) follow from those substitutes, not from the Y 32."
     - "The track is synthetic (German low-disturbance spectrum, seed 1, 3-70 m), not the
       seed's recording of Casablanca-Settat km 53+250 to 55+000, which is not available: the
       excitation has the right kind of spectrum but not the measured one."

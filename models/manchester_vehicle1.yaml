@@ -4,9 +4,9 @@
 # same topology as models/corail.yaml: car body and bogie frames in y, z, roll, pitch, yaw;
 # wheelsets in y, roll, yaw following the track vertically.
 #
-# Parameters: vehicle-parameters.md section 3 (two public transcriptions of Iwnicki's Table 1,
-# flagged "S" there: check against the original before quoting results). Left out, as flagged
-# in that table: the doubtful primary c_x, c_y dampers and the secondary "bending" stiffness
+# Parameters: Iwnicki's Table 1 from two public transcriptions that agree where they overlap
+# (docs/sources.md [Iwnicki 1998], [TTB-2D], [MBV1 MATLAB transcription]; not checked against
+# the original: do so before quoting results). Left out, as doubtful in those transcriptions: the doubtful primary c_x, c_y dampers and the secondary "bending" stiffness
 # K2b of unclear meaning; the anti-roll bar is taken per bogie.
 # Contact: the benchmark vehicle ran P8 wheels on BS113A rails, which are not available here;
 # this model uses the Manchester CONTACT benchmark's S1002 wheel and UIC60 rail inclined 1:40
@@ -24,7 +24,7 @@ description: >
 parameters:
   V: 160 / 3.6             # m/s, a generic running speed for a passenger coach
 
-  # ---- wheelsets (MBV1, vehicle-parameters.md section 3)
+  # ---- wheelsets (MBV1, Iwnicki 1998 Table 1 -- docs/sources.md [Iwnicki 1998])
   m_w: 1813                # kg
   Iwx: 1120                # kg m^2
   Iwy: 112                 # kg m^2
@@ -72,7 +72,7 @@ parameters:
   # ---- track and contact (Manchester contact benchmark set-up)
   gauge: 1.435             # m
   flange_back: 1.360       # m
-  friction: 0.4            # wheel-rail friction (contact-mechanics.md section 6)
+  friction: 0.4            # wheel-rail friction, dry rail (docs/sources.md [Johnson 1985])
 
 speed: V
 

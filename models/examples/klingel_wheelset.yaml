@@ -1,7 +1,7 @@
 # Klingel's kinematic oscillation: a coned wheelset with very large creep coefficients and no
 # suspension (Klingel 1883, Organ Fortschr. Eisenbahnwes. 38; textbook form in Wickens,
-# "Fundamentals of Rail Vehicle Dynamics", Swets & Zeitlinger 2003, §2; shared/reference/
-# conicity.md §1). With creep coefficients → ∞ the creepages vanish and the wheelset rolls on
+# "Fundamentals of Rail Vehicle Dynamics", Swets & Zeitlinger 2003, §2; docs/sources.md
+# [Klingel 1883], [Wickens 2003]). With creep coefficients → ∞ the creepages vanish and the wheelset rolls on
 # the kinematic wavelength L = 2π √(r0 b / λe), b = half the contact-point distance, λe the
 # effective conicity of the wheelset on its rails. The linearised modes (engine stability) and
 # the validation case stability.klingel compare the engine with it.

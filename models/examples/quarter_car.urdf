@@ -6,10 +6,10 @@
 
   Masses: Manchester Benchmark Vehicle 1 (S. Iwnicki (1998), Manchester benchmarks for rail
   vehicle simulation, Vehicle System Dynamics 30(3-4):295-313), as transcribed in
-  DanielCanteroNTNU/TTB-2D TrainProp_Manchester_BenchMark.m (shared/data/manchester/
-  manchester_vehicle1_vertical_plane_params_TTB2D.csv): a quarter of the 32000 kg car body,
-  half of the 2615 kg bogie frame. Heights: vehicle-parameters.md section 3 (car-body CoG
-  1.80 m, bogie CoG 0.60 m above rail).
+  DanielCanteroNTNU/TTB-2D TrainProp_Manchester_BenchMark.m (docs/sources.md [TTB-2D]): a
+  quarter of the 32000 kg car body, half of the 2615 kg bogie frame. Heights: Iwnicki's Table 1
+  via the public MATLAB transcription (docs/sources.md [Iwnicki 1998]; car-body CoG 1.80 m,
+  bogie CoG 0.60 m above rail).
   The root link is the track frame (NOTATION.md: x forward, y left, z up); a prismatic joint
   along z frees each body's bounce.
 -->

@@ -1,7 +1,7 @@
 # Side file of quarter_car.urdf: everything URDF cannot say (suspension, outputs, initial
 # condition, simulation settings). The bodies come from the URDF file. Same model as
-# quarter_car.yaml; parameter sources as there (MBV1, Iwnicki 1998 via TTB-2D;
-# vehicle-parameters.md section 3). Frames and signs: NOTATION.md.
+# quarter_car.yaml; parameter sources as there (MBV1, Iwnicki 1998 Table 1 via TTB-2D;
+# docs/sources.md [Iwnicki 1998]). Frames and signs: NOTATION.md.
 name: quarter_car
 description: >
   Quarter of the Manchester Benchmark Vehicle 1 in bounce: car-body quarter on one secondary
@@ -10,7 +10,7 @@ description: >
 parameters:
   k_secondary: 430e3        # N/m per side, MBV1 secondary vertical (TTB-2D 860 kN/m / 2)
   c_secondary: 20e3         # N s/m per side, MBV1 secondary vertical (TTB-2D 40 kN s/m / 2)
-  k_primary: 1.22e6         # N/m per axlebox, MBV1 primary vertical (vehicle-parameters.md §3)
+  k_primary: 1.22e6         # N/m per axlebox, MBV1 primary vertical (Iwnicki 1998 Table 1)
   c_primary: 4e3            # N s/m per axlebox, MBV1 primary vertical (TTB-2D 8 kN s/m / 2)
 
 elements:

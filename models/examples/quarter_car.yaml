@@ -3,8 +3,8 @@
 #
 # Parameters: Manchester Benchmark Vehicle 1 (S. Iwnicki (1998), Manchester benchmarks for
 # rail vehicle simulation, Vehicle System Dynamics 30(3-4):295-313), as transcribed in
-# DanielCanteroNTNU/TTB-2D TrainProp_Manchester_BenchMark.m (shared/data/manchester/
-# manchester_vehicle1_vertical_plane_params_TTB2D.csv; vehicle-parameters.md section 3).
+# DanielCanteroNTNU/TTB-2D TrainProp_Manchester_BenchMark.m (docs/sources.md [TTB-2D],
+# [Iwnicki 1998]).
 # Frames and signs: NOTATION.md (track frame x forward, y left, z up; SI units).
 name: quarter_car
 description: >
@@ -16,7 +16,7 @@ parameters:
   m_frame: 2615             # kg, MBV1 bogie frame (Iwnicki 1998 via TTB-2D)
   k_secondary: 430e3        # N/m per side, MBV1 secondary vertical (TTB-2D 860 kN/m / 2)
   c_secondary: 20e3         # N s/m per side, MBV1 secondary vertical (TTB-2D 40 kN s/m / 2)
-  k_primary: 1.22e6         # N/m per axlebox, MBV1 primary vertical (vehicle-parameters.md §3)
+  k_primary: 1.22e6         # N/m per axlebox, MBV1 primary vertical (Iwnicki 1998 Table 1)
   c_primary: 4e3            # N s/m per axlebox, MBV1 primary vertical (TTB-2D 8 kN s/m / 2)
   # A quarter car takes a quarter of the car body on one secondary spring (2 bogies x 2
   # sides), and half a bogie frame on the two axleboxes of one side.
@@ -26,7 +26,7 @@ parameters:
 bodies:
   - name: sprung            # car-body quarter
     mass: m_sprung
-    position: [0, 0, 1.80]  # m, MBV1 car-body CoG height above rail (vehicle-parameters.md §3)
+    position: [0, 0, 1.80]  # m, MBV1 car-body CoG height above rail (Iwnicki 1998)
     free: [z]
   - name: unsprung          # half bogie frame
     mass: m_unsprung

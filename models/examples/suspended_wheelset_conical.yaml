@@ -12,7 +12,7 @@
 # The stiffnesses are not those of a particular vehicle: they are chosen (before any
 # comparison) so that the critical speed falls inside the default sweep 50–300 km/h;
 # they are of the order of a soft primary suspension (compare the Manchester benchmark
-# vehicle's primary springs in shared/reference/vehicle-parameters.md §3).
+# vehicle's primary springs, Iwnicki 1998 Table 1 -- docs/sources.md [Iwnicki 1998]).
 # Frames and signs: NOTATION.md.
 name: suspended_wheelset_conical
 description: >
@@ -63,7 +63,7 @@ elements:
     gauge: gauge
     flange_back: flange_back
     radius: r0
-    creep: kalker_linear  # Kalker's linear theory (contact-mechanics.md)
+    creep: kalker_linear  # Kalker's linear theory (docs/sources.md [Kalker 1967])
     normal: track
     derailment: none      # no flange: Y/Q has no meaning here
 

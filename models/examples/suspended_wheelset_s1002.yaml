@@ -63,8 +63,8 @@ elements:
     gauge: gauge
     flange_back: flange_back
     radius: r0
-    creep: shen_hedrick_elkins  # Kalker linear, saturated at μN (contact-mechanics.md): bounds the flange forces
-    friction: 0.4         # dry rail (contact-mechanics.md §6)
+    creep: shen_hedrick_elkins  # Kalker linear, saturated at μN (Shen, Hedrick & Elkins 1983, docs/sources.md): bounds the flange forces
+    friction: 0.4         # dry rail (docs/sources.md [Johnson 1985], material data)
     normal: track
     derailment: none      # the stepped ramp measures the limit cycle; no stop on Y/Q
     stop_on_lift_off: false  # flange impacts of the limit cycle may unload a wheel briefly

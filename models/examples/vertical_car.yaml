@@ -4,9 +4,9 @@
 #
 # Parameters: Manchester Benchmark Vehicle 1 (S. Iwnicki (1998), Manchester benchmarks for
 # rail vehicle simulation, Vehicle System Dynamics 30(3-4):295-313), as transcribed in
-# DanielCanteroNTNU/TTB-2D TrainProp_Manchester_BenchMark.m (vertical subset; file
-# shared/data/manchester/manchester_vehicle1_vertical_plane_params_TTB2D.csv) and the heights
-# and lateral spacings of vehicle-parameters.md section 3 (public MATLAB transcription).
+# DanielCanteroNTNU/TTB-2D TrainProp_Manchester_BenchMark.m (vertical subset, per element =
+# the file's 2-D value / 2; docs/sources.md [TTB-2D]) and the heights and lateral spacings of
+# the public MATLAB transcription of Table 1 (docs/sources.md [MBV1 MATLAB transcription]).
 # Frames and signs: NOTATION.md.
 name: vertical_car
 description: >

@@ -18,8 +18,8 @@ parameters:
   Iwx: 980          # kg m^2, roll inertia, seed Table 1
   Iwy: 84           # kg m^2, spin inertia, seed Table 1
   Iwz: 980          # kg m^2, yaw inertia, seed Table 1
-  # The seed's e = 1.5 m is the full distance between the contact points (vehicle-parameters.md
-  # §2.1); here the contact points follow from the profiles: 1360 mm flange backs place the
+  # The seed's e = 1.5 m is the full distance between the contact points (Touati 2018 Table 1,
+  # docs/sources.md; at 1435 mm gauge it cannot be the half distance); here the contact points follow from the profiles: 1360 mm flange backs place the
   # taping lines 1500 mm apart (EN 13715).
   flange_back: 1.360  # m, EN 13715 / seed
   gauge: 1.435        # m, seed (nominal gauge)
@@ -46,7 +46,7 @@ elements:
     flange_back: flange_back
     radius: r0
     creep: kalker_linear  # the seed's creep theory
-    friction: 0.4         # only for the Nadal limit with Kalker's linear law (contact-mechanics.md §6)
+    friction: 0.4         # only for the Nadal limit with Kalker's linear law (dry rail; docs/sources.md [Nadal 1908])
     normal: track         # vertical follows the track, loads from the vertical equilibrium
 
 outputs:
