@@ -2,7 +2,7 @@
 //!
 //! - `conicity.cone_knife_edge.no_roll`: a pure cone of conicity λ on knife-edge rails through
 //!   the engine's contact search: Δr = 2λy exactly, hence tan γe = λ at every amplitude
-//!   (Klingel's cone; `shared/reference/conicity.md` §1).
+//!   (Klingel's cone; docs/sources.md \[Klingel 1883\]).
 //! - `conicity.cone_knife_edge.roll`: the same with wheelset roll, against the first-order
 //!   closed form tan γe = λk/(k(1 + λ²) − λ(r0' + λd)) of the two knife-edge contact
 //!   conditions (k: knife-edge distance from the track centre, d: taping-line distance,
@@ -136,7 +136,7 @@ pub fn cases() -> Vec<Case> {
         Case::new(
             "conicity.cone_knife_edge.no_roll",
             "Cone on knife-edge rails, no roll: tan γe = λ at every amplitude",
-            "Klingel's cone: Δr = 2λy, tan γe = λ (analytic; shared/reference/conicity.md §1)",
+            "Klingel's cone: Δr = 2λy, tan γe = λ (analytic; Klingel 1883, docs/sources.md)",
             || cone_on_knife_edge(false),
         ),
         Case::new(

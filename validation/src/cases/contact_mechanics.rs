@@ -206,7 +206,8 @@ fn fastsim_kalker1982() -> Result<Outcome, Error> {
     ))
 }
 
-/// A tread contact like the Corail wheel of `shared/reference/contact-mechanics.md` §7.
+/// A tread contact like the Corail wheel of the worked Hertz example in docs/sources.md
+/// \[Johnson 1985\] (N = 51.5 kN, r0 = 0.445 m, cone on a R300 crown).
 fn tread(xi_x: f64, xi_y: f64, phi: f64) -> CreepInput<f64> {
     CreepInput {
         normal_force: 51.5e3,

@@ -16,7 +16,7 @@
 //!   mode: the energy reported by the elements stays constant to 1e-6 (issue 2).
 //!
 //! Parameters: Manchester Benchmark Vehicle 1 (Iwnicki 1998, VSD 30(3–4):295–313), as in the
-//! model files (`shared/reference/vehicle-parameters.md` §3). The analytic values are computed
+//! model files (Table 1, docs/sources.md \[Iwnicki 1998\]). The analytic values are computed
 //! here from those numbers, independently of the engine's assembly.
 
 use std::f64::consts::PI;
@@ -31,8 +31,8 @@ use solvers::{Method, Settings};
 use crate::case::{Case, Check, Outcome, Tolerance};
 use crate::data::repo_path;
 
-// MBV1 (vehicle-parameters.md §3): car body 32 t, Iyy 1.97e6 kg m²; bogie frame 2615 kg,
-// Iyy 1476 kg m²; primary 1.22 MN/m and 4 kN s/m per axlebox; secondary 430 kN/m and
+// MBV1 (Iwnicki 1998 Table 1, docs/sources.md): car body 32 t, Iyy 1.97e6 kg m²; bogie frame
+// 2615 kg, Iyy 1476 kg m²; primary 1.22 MN/m and 4 kN s/m per axlebox; secondary 430 kN/m and
 // 20 kN s/m per side; bogie-centre half-distance 9.5 m; half wheelbase 1.28 m.
 const M_CARBODY: f64 = 32000.0;
 const I_CARBODY: f64 = 1.97e6;
@@ -353,7 +353,7 @@ fn quarter_car_energy() -> Result<Outcome, Error> {
 
 pub fn cases() -> Vec<Case> {
     let mbv1 = "Manchester Benchmark Vehicle 1 (Iwnicki 1998, VSD 30(3–4):295–313), \
-                shared/reference/vehicle-parameters.md §3";
+                Table 1; docs/sources.md [Iwnicki 1998]";
     vec![
         Case::new(
             "core.quarter_car.frequencies",

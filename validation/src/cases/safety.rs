@@ -57,7 +57,7 @@ pub fn cases() -> Vec<Case> {
     vec![Case::new(
         "safety.nadal",
         "Nadal's derailment limit",
-        "Nadal (1908) via shared/reference/comfort-safety.md §4 \
+        "Nadal (1908), docs/sources.md [Nadal 1908] \
          (validation/data/safety/nadal_limit.csv); flange force balance",
         nadal,
     )]

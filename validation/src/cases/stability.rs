@@ -4,7 +4,7 @@
 //!   54E1 1:20, creep coefficients ×1000, no suspension), linearised by `engine::stability`
 //!   at 10 and 40 m/s, and the same wheelset with cones of λ = 0.01 and 0.005: the wavelength
 //!   V/f of its kinematic mode against Klingel's L = 2π√(r0·b/λe) (Klingel 1883; Wickens 2003
-//!   §2; `shared/reference/conicity.md` §1), within 1 %, where that formula is a 1 %
+//!   §2; docs/sources.md \[Klingel 1883\]), within 1 %, where that formula is a 1 %
 //!   reference (its neglected roll-rate term √κ − 1 ≤ 0.5 %, i.e. the two low conicities);
 //!   at every conicity against the same kinematics with the roll rate kept, 2π√(κ r0 b/λe);
 //!   at 40 m/s on the same wheelset without the inertial load transfer Klingel's kinematics
@@ -505,13 +505,13 @@ pub fn cases() -> Vec<Case> {
         Case::new(
             "stability.klingel.modes",
             "Coned wheelset, creep ×1000, no suspension: kinematic wavelength from the linearised modes",
-            "Klingel 1883: L = 2π√(r0 b/λ) (Wickens 2003 §2; shared/reference/conicity.md §1)",
+            "Klingel 1883: L = 2π√(r0 b/λ) (Wickens 2003 §2; docs/sources.md [Klingel 1883])",
             klingel_modes,
         ),
         Case::new(
             "stability.klingel.run",
             "Coned wheelset, creep ×1000, no suspension: kinematic wavelength of a free run",
-            "Klingel 1883: L = 2π√(r0 b/λ) (Wickens 2003 §2; shared/reference/conicity.md §1)",
+            "Klingel 1883: L = 2π√(r0 b/λ) (Wickens 2003 §2; docs/sources.md [Klingel 1883])",
             klingel_run,
         )
         .slow(),

@@ -2,16 +2,17 @@
 //! reference notes' tables, and the chord measurement transfer function.
 //!
 //! - `track.spectra.reference_sd`: the band standard deviations σ = √∫S dn of every built-in
-//!   spectrum against the tables of `shared/reference/track-geometry.md` §6 (copied as
-//!   `validation/data/track/spectrum_band_sd.csv`), within the tables' rounding.
+//!   spectrum against the band SDs computed from the cited spectra's coefficients
+//!   (`validation/data/track/spectrum_band_sd.csv`; docs/sources.md \[ORE B176\],
+//!   \[Hamid & Yang 1981\], \[TB/T 3352-2014\]), within the tables' rounding.
 //! - `track.spectra.band_sd`: tracks generated from the German high-level spectrum (4000 m,
 //!   0.25 m, seeds 1–4): the mean band SD matches √∫S within 5 % (issue 5), for harmonics
 //!   limited to D1 (3–25 m) and for a 1–120 m track band-passed to D1 (reference ∫S·G²).
 //! - `track.spectra.welch_third_octave`: the Welch PSD of generated tracks (mean of seeds 1–4)
 //!   within ±1 dB of the target in every third-octave band of 3–70 m (issue 5).
 //! - `track.chord.5m_5m`: the chord transfer function H = 1 − [b e^{−i2πa/λ} + a e^{i2πb/λ}]/(a+b)
-//!   (`shared/reference/track-geometry.md` §4): zero at 5 m and 2.5 m, gain 2 at 10 m for the
-//!   seed's symmetric 5 m + 5 m chord, and the gain/phase table of the notes
+//!   (versine derivation, docs/sources.md \[EN 13848-2\]): zero at 5 m and 2.5 m, gain 2 at 10 m
+//!   for the seed's symmetric 5 m + 5 m chord, and the computed gain/phase table
 //!   (`validation/data/track/chord_transfer.csv`).
 
 use engine::diag::Error;
@@ -288,8 +289,8 @@ pub fn cases() -> Vec<Case> {
         Case::new(
             "track.spectra.reference_sd",
             "Band σ of the built-in spectra against the reference tables",
-            "German low/high (ERRI B176-type), FRA classes 1–6, TB/T 3352-2014: σ tables of \
-             shared/reference/track-geometry.md §6 (validation/data/track/spectrum_band_sd.csv)",
+            "German low/high (ERRI B176-type), FRA classes 1–6, TB/T 3352-2014: σ computed from \
+             the spectra's coefficients, docs/sources.md (validation/data/track/spectrum_band_sd.csv)",
             reference_sd,
         ),
         Case::new(
@@ -307,7 +308,7 @@ pub fn cases() -> Vec<Case> {
         Case::new(
             "track.chord.5m_5m",
             "Chord measurement transfer function: zeros, gain 2, gain/phase table",
-            "versine transfer function, shared/reference/track-geometry.md §4 \
+            "versine transfer function, docs/sources.md [EN 13848-2] \
              (validation/data/track/chord_transfer.csv); seed §3.1",
             chord,
         ),
