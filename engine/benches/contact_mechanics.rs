@@ -16,7 +16,8 @@ use engine::contact::creep_force::{
 use engine::contact::fastsim::FastsimGrid;
 use engine::contact::hertz::{Material, hertz_ellipse};
 
-/// A partly saturated tread contact (Corail wheel of contact-mechanics.md §7).
+/// A partly saturated tread contact (Corail wheel of the Hertz worked example,
+/// `docs/sources.md` \[Johnson 1985\]).
 fn input() -> ContactInput<f64> {
     ContactInput {
         normal_force: 51.5e3,

@@ -12,12 +12,13 @@
 //!
 //! What it does not do: the complete methods N_VA / N_VD (they need seat accelerations), P_CT
 //! and P_DE, ISO 2631-1 W_k evaluation, or verbal ratings (the scales in the sources disagree;
-//! see `../shared/reference/comfort-safety.md` §2).
+//! see `docs/sources.md` \[EN 12299\]).
 //!
-//! Sources: `validation/data/comfort/comfort-safety.md` (a copy of the project's reference
-//! note, confidence marks kept): §1 Sperling (classic form T, spectral form and B(f) S from
-//! comfpy `weighting.py` and SimulinkMatlab `sperling.m`), §2 EN 12299 N_MV (S, comfpy
-//! `en12299.py`, PyRidy `comfort.py`), §2.1 filter structure and parameter tables.
+//! Sources (`docs/sources.md`; the formula notes they were built from are kept in
+//! `validation/data/comfort/`): \[Sperling 1956\] (classic form textbook; spectral form and B(f)
+//! secondary, from comfpy `weighting.py` and SimulinkMatlab `sperling.m`), \[EN 12299\] N_MV
+//! (secondary, comfpy `en12299.py`, PyRidy `comfort.py`), the filter structure of
+//! \[ISO 2631-1\] Annex A with the EN 12299 parameter sets and the \[BS 6841\] W_b variant.
 //! The standards themselves were not available.
 
 use std::f64::consts::PI;
@@ -29,8 +30,8 @@ use super::psd::{Psd, WelchConfig, welch};
 use super::signal::{AnalogBiquad, Sos};
 use crate::diag::Error;
 
-/// Which parameter set to use for EN 12299's vertical weighting W_b. The reference note
-/// (§2.1) records an unresolved discrepancy between two public transcriptions.
+/// Which parameter set to use for EN 12299's vertical weighting W_b. Two public transcriptions
+/// disagree and the standard was not available (`docs/sources.md` \[EN 12299\], \[BS 6841\]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WbVariant {
@@ -62,7 +63,7 @@ pub struct Weighting {
 }
 
 impl Weighting {
-    /// EN 12299 W_b (vertical), parameter set chosen by `variant` (reference note §2.1, S).
+    /// EN 12299 W_b (vertical), parameter set chosen by `variant` (`docs/sources.md` \[EN 12299\], secondary).
     pub fn wb(variant: WbVariant) -> Self {
         let (q4, q5, q6) = match variant {
             WbVariant::En12299Codes => (0.63, 0.8, 0.8),
@@ -87,17 +88,17 @@ impl Weighting {
         }
     }
 
-    /// W_c (seat back, x) — reference note §2.1 (S).
+    /// W_c (seat back, x) — `docs/sources.md` \[EN 12299\] (secondary).
     pub fn wc() -> Self {
         Self::transition_only("Wc", Some(0.4), 8.0)
     }
 
-    /// W_d (horizontal, x and y) — reference note §2.1 (S).
+    /// W_d (horizontal, x and y) — `docs/sources.md` \[EN 12299\] (secondary).
     pub fn wd() -> Self {
         Self::transition_only("Wd", Some(0.4), 2.0)
     }
 
-    /// W_p (roll velocity, no high-pass) — reference note §2.1 (S).
+    /// W_p (roll velocity, no high-pass) — `docs/sources.md` \[EN 12299\] (secondary).
     pub fn wp() -> Self {
         Self::transition_only("Wp", None, 2.0)
     }
@@ -189,7 +190,8 @@ pub enum Direction {
     Vertical,
 }
 
-/// Sperling's weighting B(f) of the spectral form (reference note §1, S: comfpy and
+/// Sperling's weighting B(f) of the spectral form (`docs/sources.md` \[Sperling 1956\],
+/// secondary: comfpy and
 /// `sperling.m` agree): B_z for vertical, B_y = 1.25 B_z for lateral.
 pub fn sperling_weighting(f: f64, dir: Direction) -> f64 {
     let f2 = f * f;
@@ -202,7 +204,8 @@ pub fn sperling_weighting(f: f64, dir: Direction) -> f64 {
     }
 }
 
-/// Sperling's frequency factor F(f) of the classic amplitude form (reference note §1, T).
+/// Sperling's frequency factor F(f) of the classic amplitude form (`docs/sources.md`
+/// \[Sperling 1956\], textbook).
 pub fn sperling_frequency_factor(f: f64, dir: Direction) -> f64 {
     let (c, brk, hi, top) = match dir {
         Direction::Vertical => (0.325, 5.9, 400.0, 20.0),
@@ -218,21 +221,21 @@ pub fn sperling_frequency_factor(f: f64, dir: Direction) -> f64 {
 }
 
 /// Classic Sperling index of a single sinusoid of peak acceleration `a_peak` [m/s²] at `f`
-/// [Hz]: W_z = 0.896 (a³ F(f) / f)^{1/10} with a in cm/s² (reference note §1, T).
+/// [Hz]: W_z = 0.896 (a³ F(f) / f)^{1/10} with a in cm/s² (`docs/sources.md` \[Sperling 1956\]).
 pub fn sperling_wz_sinusoid(a_peak: f64, f: f64, dir: Direction) -> f64 {
     // Sperling's formula takes cm/s²: the one unit conversion of this module
     let a_cm = 100.0 * a_peak;
     0.896 * (a_cm.powi(3) * sperling_frequency_factor(f, dir) / f).powf(0.1)
 }
 
-/// Frequency band of the spectral Sperling integral [Hz] (reference note §1: "about
+/// Frequency band of the spectral Sperling integral [Hz] (`docs/sources.md` \[Sperling 1956\]: "about
 /// 0.5–30 Hz").
 pub const SPERLING_BAND: (f64, f64) = (0.5, 30.0);
 
 /// Sperling's W_z from the one-sided acceleration PSD `psd` in (m/s²)²/Hz:
 /// W_z = [∫ B²(f) · 2 G_a(f) df]^{0.15} over [`SPERLING_BAND`], G_a in (cm/s²)²/Hz.
 ///
-/// The factor 2 (which both public codes apply, reference note §1 "pitfalls") is kept on
+/// The factor 2 (which both public codes apply, `docs/sources.md` \[Sperling 1956\]) is kept on
 /// purpose: 2 G_a integrates to the squared *peak* amplitude of a sinusoid, so a sinusoid of
 /// peak a gives (B a)^{0.3}, which is the classic amplitude form 0.896 (a³F/f)^{0.1} to within
 /// the fit of B(f) to F(f) (measured: within 3.5 % in W_z over 0.8–10 Hz, within 2.4 % over
@@ -264,12 +267,12 @@ pub fn sperling_wz(
 }
 
 /// Combination of several W_z values (directions or sections): (Σ W_z^{10})^{1/10}
-/// (reference note §1, T).
+/// (`docs/sources.md` \[Sperling 1956\], textbook).
 pub fn sperling_combine(values: &[f64]) -> f64 {
     values.iter().map(|w| w.powi(10)).sum::<f64>().powf(0.1)
 }
 
-/// Length of the r.m.s. blocks of EN 12299 [s] (reference note §2, S).
+/// Length of the r.m.s. blocks of EN 12299 [s] (`docs/sources.md` \[EN 12299\], secondary).
 pub const EN12299_BLOCK_S: f64 = 5.0;
 
 /// The 5-s r.m.s. values of a weighted signal, over consecutive non-overlapping blocks
@@ -324,7 +327,7 @@ pub struct MeanComfort {
 }
 
 /// EN 12299 N_MV from floor accelerations [m/s²] (x, y with W_d; z with W_b), sampled at
-/// `fs`: N_MV = 6 √(a_XP95² + a_YP95² + a_ZP95²) (reference note §2, S). Weighting is causal
+/// `fs`: N_MV = 6 √(a_XP95² + a_YP95² + a_ZP95²) (`docs/sources.md` \[EN 12299\]). Weighting is causal
 /// (as a measuring instrument would apply it), starting from rest.
 pub fn mean_comfort(
     ax: Option<&[f64]>,
@@ -383,7 +386,7 @@ mod tests {
             .collect()
     }
 
-    /// The two W_b parameter sets of the reference note §2.1 differ by −8 % at 4 Hz, +3 % at
+    /// The two W_b parameter sets (`docs/sources.md` \[EN 12299\]) differ by −8 % at 4 Hz, +3 % at
     /// 8 Hz, +8 % at 10 Hz and +13 % at 16 Hz (EN-code set relative to BS-code set, computed
     /// in the note, C). Rounded to the note's whole percent.
     #[test]

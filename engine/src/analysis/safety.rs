@@ -3,17 +3,18 @@
 //!
 //! What it does: the limit formulas; low-pass filtering (zero-phase Butterworth), the 2 m
 //! sliding mean sampled every 0.5 m along the track, and the 0.15 % / 99.85 % percentiles of
-//! EN 14363 / UIC 518 as transcribed in the reference note; an [`AxleSafety`] evaluation of
+//! EN 14363 / UIC 518 as transcribed by a secondary source; an [`AxleSafety`] evaluation of
 //! one axle's wheel forces.
 //!
 //! What it does not do: decide which channel is which wheel's force (the caller passes them),
 //! the twisted-track test, quasi-static curve quantities (Y_qst, Q_qst), or the instability
 //! criterion on band-passed ΣY.
 //!
-//! Sources (copy in `validation/data/comfort/comfort-safety.md`): §4 Nadal (S, after the
-//! Wikipedia "Nadal formula" article; Nadal 1908); §5 Prud'homme, EN 14363 / UIC 518 form
-//! α (10 kN + 2Q0/3) (T); §6 processing: 20 Hz low-pass, 2 m sliding mean every 0.5 m,
-//! 0.15 %/99.85 % percentiles (S, gensys.se "UIC518 tests"); (Y/Q)_lim = 0.8 for R ≥ 250 m (S).
+//! Sources (`docs/sources.md`; formula notes kept in `validation/data/comfort/`):
+//! \[Nadal 1908\] (secondary, after the Wikipedia "Nadal formula" article);
+//! \[Prud'homme 1967\], EN 14363 / UIC 518 form α (10 kN + 2Q0/3) (textbook); \[EN 14363\]
+//! processing: 20 Hz low-pass, 2 m sliding mean every 0.5 m, 0.15 %/99.85 % percentiles, and
+//! (Y/Q)_lim = 0.8 for R ≥ 250 m (secondary, \[GENSYS UIC 518\]).
 //! The filter order is not given in those sources: a 4th-order Butterworth applied forward
 //! and backward (zero phase) is this module's choice.
 
@@ -24,18 +25,19 @@ use super::signal::{Band, butterworth};
 use crate::diag::Error;
 
 /// Nadal's limit (Y/Q)_lim = (tan β − μ) / (1 + μ tan β) for flange angle β [rad] and
-/// friction coefficient μ (reference note §4, S).
+/// friction coefficient μ (`docs/sources.md` \[Nadal 1908\], secondary).
 pub fn nadal_limit(flange_angle: f64, mu: f64) -> f64 {
     let t = flange_angle.tan();
     (t - mu) / (1.0 + mu * t)
 }
 
-/// The (Y/Q) limit of UIC 518 / EN 14363 for curve radii R ≥ 250 m (reference note §4, S).
+/// The (Y/Q) limit of UIC 518 / EN 14363 for curve radii R ≥ 250 m (`docs/sources.md`
+/// \[EN 14363\], secondary).
 pub const YQ_LIMIT_EN14363: f64 = 0.8;
 
 /// Prud'homme's track-shift limit (ΣY)_lim = α (10 kN + P/3) [N] for static axle load
 /// P = 2 Q0 [N]; α = 1.0 for locomotives and passenger coaches, 0.85 for freight wagons
-/// (and the classic form) (reference note §5, T).
+/// (and the classic form) (`docs/sources.md` \[Prud'homme 1967\], textbook).
 pub fn prudhomme_limit(axle_load: f64, alpha: f64) -> f64 {
     alpha * (10.0e3 + axle_load / 3.0)
 }
@@ -44,7 +46,7 @@ pub fn prudhomme_limit(axle_load: f64, alpha: f64) -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SafetySettings {
-    /// Low-pass cut-off applied to the forces [Hz] (reference note §6: 20 Hz).
+    /// Low-pass cut-off applied to the forces [Hz] (`docs/sources.md` \[EN 14363\]: 20 Hz).
     pub lowpass_hz: f64,
     /// Sliding-mean window along the track [m] (2 m).
     pub window_m: f64,
@@ -290,7 +292,7 @@ pub fn evaluate_axle(
 mod tests {
     use super::*;
 
-    /// Reference note §4 table (C from Nadal's formula): 70°/0.36 → 1.20, 70°/0.30 → 1.34,
+    /// Computed from Nadal's formula (`validation/data/safety/nadal_limit.csv`): 70°/0.36 → 1.20, 70°/0.30 → 1.34,
     /// 68°/0.25 → 1.37, 60°/0.36 → 0.85.
     #[test]
     fn nadal_limit_reference_table() {
@@ -307,7 +309,7 @@ mod tests {
         assert!((nadal_limit(1.0, 0.0) - 1.0f64.tan()).abs() < 1e-15);
     }
 
-    /// Reference note §5 Corail table (C): P = 103 kN → 44.3 kN (α = 1) and 37.7 kN (0.85);
+    /// Corail, computed (`docs/sources.md` \[Prud'homme 1967\]): P = 103 kN → 44.3 kN (α = 1) and 37.7 kN (0.85);
     /// "118 kN" → 49.2 kN and 41.8 kN. The second row matches P = 48 t · 9.81 / 4 = 117.7 kN
     /// (with 118.0 kN it would be 49.3 / 41.9 kN), so the axle loads are m g / 4 here.
     #[test]

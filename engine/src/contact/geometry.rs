@@ -5,7 +5,7 @@
 //! angle φ and the centre height z at which both wheels touch their rails, the contact point on
 //! each wheel and rail, and the secondary local minimum of the gap (a second contact point, as
 //! at tread and flange). It gives geometry only — radii, angles, positions, curvatures — and no
-//! forces (see `ENGINEERING.md`, habit 5).
+//! forces (mechanics are apart, see [`super`]).
 //!
 //! Method. Each side is handled in side-local coordinates (η = |y_T| toward the field side,
 //! ζ = z_T), in which the right side is the mirror image of the left: the wheelset's shift and
@@ -70,7 +70,8 @@ pub struct ContactSetup {
 }
 
 /// Default threshold for two-point contact: 0.05 mm, the order of the static Hertz approach of
-/// a wheel (67 µm for the Corail wheel, `reference/contact-mechanics.md` §7), so a secondary
+/// a wheel (67 µm for the Corail wheel of the Hertz worked example, `docs/sources.md`
+/// \[Johnson 1985\]), so a secondary
 /// point within it would be loaded in an elastic contact.
 pub const DEFAULT_TWO_POINT_GAP: f64 = 5e-5;
 
@@ -856,7 +857,8 @@ mod tests {
         let (l, r) = (c.wheels[LEFT], c.wheels[RIGHT]);
         assert!((l.wheel_s - r.wheel_s).abs() < 1e-9);
         assert!((l.y_track + r.y_track).abs() < 1e-9);
-        // at 1:20 the contact sits ≈ 12 mm outside the taping line (reference/conicity.md §7)
+        // at 1:20 the contact sits ≈ 12 mm outside the taping line (S1002 on 54E1, computed;
+        // docs/sources.md [Touati 2018], [EN 13715])
         assert!(l.wheel_s > 0.010 && l.wheel_s < 0.015, "s = {}", l.wheel_s);
         // tangency: contact angle equals the wheel slope there (no roll)
         let f1 = WheelProfile::s1002().radius_increase.eval(l.wheel_s)[1];

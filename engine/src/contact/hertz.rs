@@ -60,8 +60,8 @@ impl Material {
         Self::new(2.0 * shear * (1.0 + poisson), poisson)
     }
 
-    /// Wheel and rail steel: E = 2.1e11 Pa, ν = 0.3 (the common choice of
-    /// `shared/reference/contact-mechanics.md` §6).
+    /// Wheel and rail steel: E = 2.1e11 Pa, ν = 0.3 (the common textbook choice,
+    /// `docs/sources.md` \[Johnson 1985\], material data).
     pub fn steel() -> Self {
         Self {
             young: 2.1e11,
@@ -308,7 +308,7 @@ fn shape_from_rho<D: DualNum<Primitive = f64> + Copy>(rho: D) -> [D; 4] {
     let kk = dk * kk0.eps + kk0.re;
     let ee = dk * ee0.eps + ee0.re;
     // m = [2E/(πk²)]^(1/3), n = [2Ek/π]^(1/3), r_δ = 2K/(πm) (Johnson 1985, eqs. 4.36–4.40
-    // rewritten with k = b/a; `shared/data/kalker/hertz_m_n_vs_theta_computed.csv` header).
+    // rewritten with k = b/a; header of validation/data/kalker/hertz_m_n_vs_theta_computed.csv).
     let m = (ee * 2.0 / (k * k * PI)).cbrt();
     let n = (ee * k * (2.0 / PI)).cbrt();
     let r_delta = kk * 2.0 / (m * PI);
@@ -619,7 +619,8 @@ mod tests {
 
     #[test]
     fn corail_static_wheel_worked_example() {
-        // contact-mechanics.md §7 (C): N = 51.5 kN, r0 = 0.445 m, cone, rail crown R300.
+        // Worked example (computed; docs/sources.md [Johnson 1985]): N = 51.5 kN, r0 = 0.445 m,
+        // cone, rail crown R300.
         let mat = Material::steel();
         let n = 42e3 * 9.81 / 8.0;
         let a_curv = 0.5 / 0.445;

@@ -262,7 +262,8 @@ impl KalkerTable {
 
 impl<D: DualNum<Primitive = f64> + Copy> KalkerCoefficients<D> {
     /// f11 = G c² C11, f22 = G c² C22, f23 = G c³ C23, f33 = G c⁴ C33 with c = √(ab), for
-    /// semi-axes a, b [m] and shear modulus G [Pa] (Kalker 1967; contact-mechanics.md §4).
+    /// semi-axes a, b [m] and shear modulus G [Pa] (Kalker 1967; `docs/sources.md`
+    /// \[Kalker 1967\]).
     #[inline]
     pub fn dimensional(&self, a: D, b: D, shear: f64) -> CreepCoefficients<D> {
         let c2 = a * b;
@@ -343,7 +344,7 @@ mod tests {
     #[test]
     fn nu03_secondary_table_against_contact_interpolation() {
         // The ν = 0.3 file is linear in ν; CONTACT's rule (parabolic in 1/C) differs by up to
-        // 2.5 % (contact-mechanics.md §2), largest at C23, a/b = 0.1: 0.5117 vs 0.5246.
+        // 2.5 % (docs/sources.md [Kalker 1990]), largest at C23, a/b = 0.1: 0.5117 vs 0.5246.
         let t = KalkerTable::new(0.3);
         let mut worst: f64 = 0.0;
         for (side, v) in read_rows(TABLE_NU03) {
@@ -406,7 +407,7 @@ mod tests {
     #[test]
     fn c33_secondary_table_is_the_linear_nu_mix_of_kalkers_nu025_column() {
         // Kalker's ν = 0.25 C33 column for a/b = 0.1…1 (textbook values quoted in
-        // shared/reference/contact-mechanics.md §2, a source independent of the ν = 0.3 file).
+        // docs/sources.md [Kalker 1990], a source independent of the ν = 0.3 file).
         // The ν = 0.3 file's C11–C23 are 0.8·C(0.25) + 0.2·C(0.5); if its C33 was built the
         // same way, C(0.5) = 5·C(0.3) − 4·C(0.25) must come out as a table of 3-digit values,
         // decreasing in a/b and approaching the strip limit π²/(16·0.5·g) as g → 0.
@@ -440,8 +441,8 @@ mod tests {
 
     #[test]
     fn corail_static_wheel_worked_example_coefficients() {
-        // contact-mechanics.md §7: a = 5.65 mm, b = 4.34 mm → C33 ≈ 1.00 (ν = 0.3 table, linear
-        // in the ratio); C11 4.63, C22 4.14, C23 1.85 from the ν = 0.3 (linear-in-ν) table.
+        // Worked example (docs/sources.md [Johnson 1985]): a = 5.65 mm, b = 4.34 mm → C33 ≈ 1.00
+        // (ν = 0.3 table, linear in the ratio); C11 4.63, C22 4.14, C23 1.85 from the ν = 0.3 (linear-in-ν) table.
         let t = KalkerTable::new(0.3);
         let c = t.coefficients::<f64>(5.65e-3, 4.34e-3);
         assert!((c.c33 - 1.00).abs() < 0.005, "{}", c.c33);

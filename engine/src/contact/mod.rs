@@ -1,5 +1,6 @@
-//! Wheel–rail contact: geometry from profiles and contact mechanics, kept apart
-//! (`ENGINEERING.md`, habit 5). Geometry gives contact points, angles, radii and curvatures —
+//! Wheel–rail contact: geometry from profiles and contact mechanics, kept apart as in
+//! Vollebregt's CONTACT (`m_wr_profiles`, `m_wr_locatecp` for geometry; `m_hertz`, `m_solvpt`
+//! for mechanics; `docs/sources.md` \[CONTACT\]). Geometry gives contact points, angles, radii and curvatures —
 //! no forces; mechanics gives forces from the contact patch and the creepages — no wheelsets.
 //! The wheel–rail element wires the two into the equations of motion.
 //!

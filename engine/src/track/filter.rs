@@ -15,8 +15,9 @@
 //!
 //! The band-pass is the zero-phase (forward–backward) response of an analog Butterworth
 //! high-pass and low-pass of order [`BandPass::order`] per pass, in wavenumber
-//! (reference track-geometry.md §3: 4th order per pass), with the cut-offs placed so that the
-//! combined gain is −3 dB at the band edges (EN 13848-1 as summarised in §3). It does not
+//! (4th order per pass by default: the order is this module's choice, EN 13848-1's was not
+//! available), with the cut-offs placed so that the combined gain is −3 dB at the band edges
+//! (EN 13848-1, `docs/sources.md` \[EN 13848-1\]). It does not
 //! design digital IIR filters, resample or detrend beyond what the band-pass removes.
 
 use std::f64::consts::{PI, SQRT_2};
@@ -91,7 +92,7 @@ impl BandSpec {
             .map_err(|e| format!("band '{s}': {e}"))
     }
 
-    /// The limits for a vertical or a lateral channel (D3 differs; reference §2).
+    /// The limits for a vertical or a lateral channel (D3 differs; EN 13848-1, `docs/sources.md` \[EN 13848-1\]).
     pub fn limits(self, lateral: bool) -> WavelengthBand {
         match self {
             BandSpec::D1 => WavelengthBand {
@@ -134,7 +135,7 @@ pub struct BandPass {
 }
 
 impl BandPass {
-    /// The default: 4th order per pass (reference §3).
+    /// The default: 4th order per pass (this module's choice; see the module header).
     pub fn new(band: WavelengthBand) -> Self {
         Self::with_order(band, 4)
     }
@@ -208,7 +209,8 @@ impl Chord {
         Self::new(p(a)?, p(b)?)
     }
 
-    /// Transfer function at spatial frequency `n` \[1/m\] (reference §4):
+    /// Transfer function at spatial frequency `n` \[1/m\] (versine derivation,
+    /// `docs/sources.md` \[EN 13848-2\]):
     /// `H = 1 − [b·e^{−i2πna} + a·e^{+i2πnb}]/(a+b)`, for the offset
     /// `m(x) = z(x) − [b·z(x−a) + a·z(x+b)]/(a+b)`. Hermitian in n.
     pub fn response(&self, n: f64) -> Complex64 {
@@ -268,7 +270,8 @@ impl Chord {
     /// Reconstruct the profile from chord measurements inside `band`: `Z = M·G/H` with `G`
     /// the zero-phase band-pass of `band` (regularised on the skirts outside the band). Refused if `|H| < min_gain` anywhere in the band
     /// (the error names the weak wavelengths), since there the inverse amplifies noise
-    /// (reference §4 suggests about 0.3).
+    /// (about 0.3 is a reasonable threshold: the 10 m chord's inverse already amplifies ×3.4
+    /// at 40 m and ×10 at 70 m, computed from the transfer function).
     pub fn invert_many(
         &self,
         ms: &[&[f64]],

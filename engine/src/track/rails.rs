@@ -2,7 +2,8 @@
 //! and prescribed coordinates read at `s = V·t + x_wheelset`.
 //!
 //! From a record (or a generated track) the channels are combined per rail at the nominal
-//! contact points (reference track-geometry.md §8, y positive to the left, z up):
+//! contact points (common practice, `docs/sources.md` \[Track synthesis\]; y positive to the
+//! left, z up):
 //! - vertical: `z_v` = mean of the longitudinal levels present; the cross level `c` is the
 //!   `cross_level` channel if present (EN 13848-1 measures it directly, including the long
 //!   waves the level filters remove), otherwise the level difference; `z_L = z_v + c/2`,

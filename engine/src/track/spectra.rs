@@ -3,13 +3,13 @@
 //!
 //! Every spectrum is evaluated as `S_n(n)` in m²/(1/m) against the spatial frequency
 //! `n = 1/λ` \[cycles/m\], one-sided: `σ² = ∫₀^∞ S_n dn`. Spectra published in rad/m are
-//! converted with `S_n(n) = 2π S_Ω(2πn)` (shared/reference/track-geometry.md §6). Four
+//! converted with `S_n(n) = 2π S_Ω(2πn)` (one-sided in both variables). Four
 //! channels: mean vertical level, mean alignment, cross level as a height over the nominal
 //! contact base (1500 mm) and gauge deviation.
 //!
-//! Sources and confidence are those of `shared/reference/track-geometry.md` §6: the
-//! coefficients are secondary transcriptions (S) and some (FRA alignment, FRA gauge) textbook
-//! values (T). This module only evaluates and integrates spectra; it does not generate tracks.
+//! Sources: `docs/sources.md` \[ORE B176\] (German), \[Hamid & Yang 1981\] (FRA) and
+//! \[TB/T 3352-2014\]: the coefficients are secondary transcriptions and some (FRA alignment,
+//! FRA gauge) textbook values. This module only evaluates and integrates spectra; it does not generate tracks.
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -88,14 +88,15 @@ pub enum Spectrum {
 pub const SPECTRUM_NAMES: &str =
     "german-low, german-high, fra-1 … fra-6, tbt3352 (Chinese TB/T 3352-2014)";
 
-// German spectra, reference §6.1 (S: VTCM_simulation `power_spectrum/German.py`; A in m²·rad/m).
+// German spectra, ORE B176 (docs/sources.md); secondary, from VTCM_simulation
+// `power_spectrum/German.py`; A in m²·rad/m.
 const GERMAN_OMEGA_C: f64 = 0.8246; // rad/m
 const GERMAN_OMEGA_R: f64 = 0.0206; // rad/m
 const GERMAN_OMEGA_S: f64 = 0.4380; // rad/m
 /// Half the contact-point base the German cross-level (angle) spectrum refers to \[m\].
 const GERMAN_B: f64 = 0.75;
 
-// FRA spectra, reference §6.2: k = 0.25, A in cm²·rad/m, S in cm²/(rad/m).
+// FRA spectra, Hamid & Yang 1981 (docs/sources.md): k = 0.25, A in cm²·rad/m, S in cm²/(rad/m).
 const FRA_K: f64 = 0.25;
 const FRA_OMEGA_C: f64 = 0.8245; // rad/m
 const CM2: f64 = 1e-4; // cm² → m²
@@ -109,8 +110,8 @@ const FRA_CLASSES: [(f64, f64, f64); 6] = [
     (0.0339, 0.0339, 0.4380),
 ];
 
-/// TB/T 3352-2014 piecewise power laws S(n) = A/n^k \[mm²/(1/m)\], reference §6.3
-/// (S: VTCM_simulation `power_spectrum/china.py`): (breakpoints n \[1/m\], A, k) per channel in
+/// TB/T 3352-2014 piecewise power laws S(n) = A/n^k \[mm²/(1/m)\]
+/// (`docs/sources.md` \[TB/T 3352-2014\]; secondary, VTCM_simulation `power_spectrum/china.py`): (breakpoints n \[1/m\], A, k) per channel in
 /// the order vertical, alignment, cross level, gauge.
 const TBT3352: [(&[f64], &[f64], &[f64]); 4] = [
     (
@@ -171,18 +172,18 @@ impl Spectrum {
     /// Wavelength range \[m\] over which the spectrum is stated to hold.
     pub fn validity(&self) -> WavelengthBand {
         match self {
-            // Not stated in the transcribed source; 1–120 m is the range the reference
-            // (§6.1, "1–120 m SD") integrates over.
+            // Not stated in the transcribed source; 1–120 m is the range of the band SD
+            // computed for it ("1–120 m SD", validation/data/track/spectrum_band_sd.csv).
             Spectrum::German(_) => WavelengthBand {
                 min: 1.0,
                 max: 120.0,
             },
-            // Classical validity 1.524–304.8 m (5–1000 ft), reference §6.2.
+            // Classical validity 1.524–304.8 m (5–1000 ft), Hamid & Yang 1981 (docs/sources.md).
             Spectrum::Fra(_) => WavelengthBand {
                 min: 1.524,
                 max: 304.8,
             },
-            // Measured band 1.5–120 m, reference §6.3.
+            // Measured band 1.5–120 m, TB/T 3352-2014 (docs/sources.md).
             Spectrum::ChineseTbt3352 => WavelengthBand {
                 min: 1.5,
                 max: 120.0,
@@ -236,7 +237,7 @@ impl Spectrum {
     }
 }
 
-/// German spectra in the rad/m form S_Ω \[m²/(rad/m)\] (reference §6.1).
+/// German spectra in the rad/m form S_Ω \[m²/(rad/m)\] (`docs/sources.md` \[ORE B176\]).
 fn german_omega(level: GermanLevel, ch: Irregularity, w: f64) -> f64 {
     // (A_v, A_a, A_g) in m²·rad/m.
     let (av, aa, ag) = match level {
@@ -254,7 +255,7 @@ fn german_omega(level: GermanLevel, ch: Irregularity, w: f64) -> f64 {
         Irregularity::Vertical => av * base,
         Irregularity::Alignment => aa * base,
         // The source gives the cross-level angle θ with b = 0.75 m; as a height over the
-        // 1.5 m base, c = 2bθ, so S_c = (2b)² S_θ (reference §8).
+        // 1.5 m base, c = 2bθ, so S_c = (2b)² S_θ (docs/sources.md [Track synthesis]).
         Irregularity::CrossLevel => {
             (2.0 * GERMAN_B).powi(2) * (av / (GERMAN_B * GERMAN_B)) * base * w2 / (w2 + ws2)
         }
@@ -262,9 +263,9 @@ fn german_omega(level: GermanLevel, ch: Irregularity, w: f64) -> f64 {
     }
 }
 
-/// FRA spectra in the rad/m form S_Ω \[m²/(rad/m)\] (reference §6.2, cm² converted to m²).
-/// The gauge spectrum takes the cross-level form with A_v (reference: "same form for gauge";
-/// T, unverified).
+/// FRA spectra in the rad/m form S_Ω \[m²/(rad/m)\] (`docs/sources.md` \[Hamid & Yang 1981\],
+/// cm² converted to m²). The gauge spectrum takes the cross-level form with A_v ("same form
+/// for gauge"; textbook, unverified).
 fn fra_omega(class: u8, ch: Irregularity, w: f64) -> f64 {
     let (av, aa, ws) = FRA_CLASSES[usize::from(class.clamp(1, 6) - 1)];
     let wc2 = FRA_OMEGA_C * FRA_OMEGA_C;
@@ -411,8 +412,9 @@ mod tests {
         1e3 * s.band_variance(ch, band).sqrt()
     }
 
-    /// The unit check of the reference notes §9: band SDs of every built-in spectrum match
-    /// the notes' tables (§6.1–6.3, computed values) within the tables' rounding.
+    /// The unit check: band SDs of every built-in spectrum match the band SDs computed from
+    /// the cited coefficients (`docs/sources.md` \[ORE B176\], \[Hamid & Yang 1981\],
+    /// \[TB/T 3352-2014\]) within the tables' rounding.
     #[test]
     fn band_sd_of_published_spectra_match_reference_tables() {
         let text = std::fs::read_to_string(concat!(

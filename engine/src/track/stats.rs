@@ -6,8 +6,8 @@
 //! removal, one-sided, normalised so that `Σ S Δn` equals the variance: `S_n` in m²/(1/m)
 //! against the spatial frequency `n` in cycles/m. A general Welch PSD on time may live in
 //! `analysis::psd`; this one is on distance and serves the track tests and plots.
-//! EN 13848-5 limits themselves are not checked here (their values are unverified; see the
-//! reference notes §5).
+//! EN 13848-5 limits themselves are not checked here (their values are unverified; see
+//! `docs/sources.md` \[EN 13848-5\]).
 
 use std::f64::consts::PI;
 
@@ -172,7 +172,7 @@ pub struct ChannelStats {
 }
 
 /// Section statistics of every channel of a record, band-filtered first if `band` is given
-/// (D3 resolves per channel, reference §2).
+/// (D3 resolves per channel, EN 13848-1 bands: `docs/sources.md` \[EN 13848-1\]).
 pub fn record_stats(
     rec: &TrackRecord,
     band: Option<BandSpec>,

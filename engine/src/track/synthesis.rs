@@ -1,8 +1,9 @@
 //! Synthetic track irregularities from one-sided spectra: random-phase harmonics summed by an
 //! inverse FFT, one independent stream per channel, reproducible from a seed on every platform.
 //!
-//! Method (reference track-geometry.md §7, "IFFT equivalent" of the sum of harmonics
-//! `z(x) = Σ √(2 S_n(n_k) Δn) cos(2π n_k x + φ_k)`): on an FFT grid of `N ≥ samples` points,
+//! Method (`docs/sources.md` \[Track synthesis\], the inverse-FFT equivalent of the sum of
+//! harmonics `z(x) = Σ √(2 S_n(n_k) Δn) cos(2π n_k x + φ_k)`): on an FFT grid of
+//! `N ≥ samples` points,
 //! `Δn = 1/(N Δx)`, `Z_k = (N/2)·√(2 S_n(n_k) Δn)·e^{iφ_k}` for the bins inside the band and
 //! `Z_{N−k} = conj(Z_k)`; `z = ifft(Z)` with the 1/N convention; the first `samples` points are
 //! kept. Two channels share one inverse FFT (their spectra are Hermitian, so they come out as
@@ -14,7 +15,7 @@
 //! phase is drawn for every bin `1 ≤ k < N/2`, in order, whether or not it lies in the band,
 //! so the same seed with another band keeps the common harmonics.
 //!
-//! Rails (reference §8): `z_L = z_v + c/2`, `z_R = z_v − c/2`, `y_L = y_a + Δg/2`,
+//! Rails (common practice, `docs/sources.md` \[Track synthesis\]): `z_L = z_v + c/2`, `z_R = z_v − c/2`, `y_L = y_a + Δg/2`,
 //! `y_R = y_a − Δg/2`. This module does not filter; a band given here limits the harmonics.
 
 use std::f64::consts::PI;
@@ -155,7 +156,7 @@ impl Irregularities {
         self.channels[ch.index()].as_deref()
     }
 
-    /// The EN 13848-1 record of these irregularities (rails combined per reference §8).
+    /// The EN 13848-1 record of these irregularities (rails combined as in the module header).
     pub fn to_record(&self) -> TrackRecord {
         let n = self
             .channels
@@ -310,7 +311,7 @@ mod tests {
         assert_ne!(a.get(Channel::LevelLeft), c.get(Channel::LevelLeft));
         assert_eq!(a.len(), 16001);
         assert_eq!(a.distance()[16000], 4000.0);
-        // Rails recombine to the generated channels (reference §8).
+        // Rails recombine to the generated channels (module header, rails).
         let irr = synthesize(&s, &opts(1, None)).unwrap();
         let (l, r) = (
             a.get(Channel::LevelLeft).unwrap(),
