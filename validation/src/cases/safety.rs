@@ -1,7 +1,8 @@
 //! Running safety: Nadal's derailment limit.
 //!
 //! - `safety.nadal`: `engine::analysis::safety::nadal_limit` against the check table of the
-//!   reference note (`validation/data/safety/nadal_limit.csv`, rounded to 0.01), and against the
+//!   values computed from Nadal's formula (`validation/data/safety/nadal_limit.csv`, rounded to
+//!   0.01; `docs/sources.md` \[Nadal 1908\]), and against the
 //!   force balance at a sliding flange contact of angle β: with the normal force N and the
 //!   friction μN opposing the wheel's climb, Q = N(cos β + μ sin β) and Y = N(sin β − μ cos β)
 //!   (the classical derivation of Nadal's formula), so

@@ -1,5 +1,6 @@
 //! Track geometry: synthetic irregularities against their spectra, the spectra against the
-//! reference notes' tables, and the chord measurement transfer function.
+//! band SDs computed from their cited coefficients, and the chord measurement transfer
+//! function.
 //!
 //! - `track.spectra.reference_sd`: the band standard deviations σ = √∫S dn of every built-in
 //!   spectrum against the band SDs computed from the cited spectra's coefficients
@@ -91,8 +92,8 @@ fn reference_sd() -> Result<Outcome, Error> {
         ));
     }
     Ok(Outcome::from(checks).with_note(
-        "the tables are the notes' own integrals of the cited coefficients: a transcription \
-         and unit check, not an independent measurement",
+        "the tables are integrals of the cited coefficients computed for this project: a \
+         transcription and unit check, not an independent measurement",
     ))
 }
 
