@@ -3,8 +3,9 @@
 //! the tolerance that decides pass or fail — collected in a [`CaseResult`].
 //!
 //! Pass or fail is decided here, once, from the tolerance ([`Tolerance::contains`]); a case
-//! cannot mark a check as passed by other means, and there is no "expected failure" flag: a
-//! known discrepancy fails and carries a note saying why.
+//! cannot mark a check as passed by other means. A check outside its tolerance is a failure
+//! unless the reviewed list of known discrepancies ([`crate::known`]) names it, which makes it
+//! KNOWN; a listed check that passes is FIXED and fails, so that the list stays true.
 //!
 //! This module knows no mechanics; the cases live in [`crate::cases`].
 
@@ -13,6 +14,8 @@ use std::time::Instant;
 
 use engine::diag::Error;
 use serde::{Deserialize, Serialize};
+
+use crate::known::{Known, Status};
 
 /// How far a value may lie from its reference.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -113,6 +116,9 @@ pub struct Check {
     pub unit: String,
     /// Set by [`Check::new`] from the tolerance.
     pub pass: bool,
+    /// [`Status::Pass`] or [`Status::Fail`] from the tolerance, then KNOWN or FIXED by the
+    /// list of known discrepancies when the case runs ([`Case::run`]).
+    pub status: Status,
     /// Why a value differs, or how the reference was read; empty if nothing to say.
     pub note: String,
 }
@@ -133,6 +139,11 @@ impl Check {
             tolerance,
             unit: unit.into(),
             pass: tolerance.contains(value, reference),
+            status: if tolerance.contains(value, reference) {
+                Status::Pass
+            } else {
+                Status::Fail
+            },
             note: String::new(),
         }
     }
@@ -236,9 +247,15 @@ impl Case {
         self
     }
 
-    /// Run the computation. An error or a panic inside it becomes a failed result with the
-    /// message, so that one broken case does not hide the others.
+    /// Run the computation, with each check's status against the shipped list of known
+    /// discrepancies. An error or a panic inside it becomes a failed result with the message,
+    /// so that one broken case does not hide the others.
     pub fn run(&self) -> CaseResult {
+        self.run_with(crate::known::shipped())
+    }
+
+    /// [`Case::run`] against a given list of known discrepancies.
+    pub fn run_with(&self, known: &Known) -> CaseResult {
         let start = Instant::now();
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (self.run)()));
         let (outcome, error) = match outcome {
@@ -260,11 +277,15 @@ impl Case {
                 .is_empty()
                 .then(|| "the case returned no checks".to_string())
         });
+        let mut checks = outcome.checks;
+        for c in &mut checks {
+            c.status = known.status(&self.id, &c.quantity, c.pass);
+        }
         CaseResult {
             id: self.id.clone(),
             title: self.title.clone(),
             source: self.source.clone(),
-            checks: outcome.checks,
+            checks,
             notes: outcome.notes,
             error,
             elapsed_s: start.elapsed().as_secs_f64(),
@@ -287,13 +308,24 @@ pub struct CaseResult {
 }
 
 impl CaseResult {
-    /// Every check passed and the case ran.
+    /// The case ran and no check failed (known discrepancies allowed).
     pub fn passed(&self) -> bool {
+        self.error.is_none() && !self.checks.iter().any(|c| c.status.is_failure())
+    }
+
+    /// The case ran and every check is inside its tolerance.
+    pub fn all_inside(&self) -> bool {
         self.error.is_none() && self.checks.iter().all(|c| c.pass)
     }
 
+    /// Checks that fail: outside their tolerance and not listed, or listed but passing.
     pub fn failed_checks(&self) -> impl Iterator<Item = &Check> {
-        self.checks.iter().filter(|c| !c.pass)
+        self.checks.iter().filter(|c| c.status.is_failure())
+    }
+
+    /// Checks outside their tolerance that the list of known discrepancies names.
+    pub fn known_checks(&self) -> impl Iterator<Item = &Check> {
+        self.checks.iter().filter(|c| c.status == Status::Known)
     }
 
     /// The check closest to (or furthest beyond) its limits, by [`Check::relative_margin`]

@@ -4,16 +4,19 @@
 //!
 //! - [`case`]: [`Case`], [`Check`], [`Tolerance`], [`CaseResult`] (pass/fail is decided there);
 //! - [`cases`]: the families and the registry [`all_cases`];
-//! - [`report`]: the text table and the JSON records;
+//! - [`known`]: the reviewed list of known discrepancies and each check's status against it;
+//! - [`report`]: the text table, the JSON records and the Markdown summary;
 //! - [`data`]: where the reference data (`validation/data/`, each file with its
 //!   `.source.txt`) and the shipped models are.
 //!
-//! What it does not do: mechanics (the engine does), nor hide a failure — there is no
-//! expected-failure flag; a known discrepancy fails with a note.
+//! What it does not do: mechanics (the engine does), nor hide a failure: a check outside its
+//! tolerance is KNOWN only when `validation/known_discrepancies.yaml` lists it with its
+//! reason and evidence, and a listed check that passes is FIXED and fails.
 
 pub mod case;
 pub mod cases;
 pub mod data;
+pub mod known;
 pub mod report;
 
 use std::sync::Mutex;
@@ -21,6 +24,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub use case::{Case, CaseResult, Check, Outcome, Tolerance};
 pub use cases::all_cases;
+pub use known::{Discrepancy, Known, Status};
 pub use report::{Record, Summary, TableOptions};
 
 /// Whether `id` starts with one of `prefixes` (every id matches an empty list).

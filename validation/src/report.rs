@@ -1,15 +1,17 @@
-//! Presenting results: a compact text table grouped by case with a summary line, and flat
-//! JSON records (one object per check) for machines.
+//! Presenting results: a compact text table grouped by case with a summary line, flat JSON
+//! records (one object per check) for machines, and a Markdown summary (`docs/validation.md`).
 //!
 //! The text table shows, per case, its id, title, source and outcome, then the checks that
-//! fail and the one with the smallest margin; with [`TableOptions::all_checks`] every check
-//! and the case notes. Nothing here decides pass or fail: that is [`crate::case`]'s.
+//! fail, the known discrepancies, and the one with the smallest margin; with
+//! [`TableOptions::all_checks`] every check and the case notes. Nothing here decides pass or
+//! fail: that is [`crate::case`]'s and [`crate::known`]'s.
 
 use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
 use crate::case::{CaseResult, Check, Tolerance, format_number};
+use crate::known::{Known, Status};
 
 /// Counts over a set of results.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -17,7 +19,12 @@ pub struct Summary {
     pub cases: usize,
     pub cases_failed: usize,
     pub checks: usize,
+    /// Checks whose status is FAIL or FIXED.
     pub checks_failed: usize,
+    /// Checks outside their tolerance that the known-discrepancy list names.
+    pub checks_known: usize,
+    /// Cases with at least one KNOWN check and no failure.
+    pub cases_known: usize,
     /// Cases that could not be evaluated.
     pub errors: usize,
 }
@@ -31,13 +38,15 @@ impl Summary {
         for r in results {
             s.checks += r.checks.len();
             s.checks_failed += r.failed_checks().count();
+            s.checks_known += r.known_checks().count();
             s.cases_failed += usize::from(!r.passed());
+            s.cases_known += usize::from(r.passed() && r.known_checks().next().is_some());
             s.errors += usize::from(r.error.is_some());
         }
         s
     }
 
-    /// Everything ran and passed.
+    /// Everything ran and nothing failed (known discrepancies allowed).
     pub fn passed(&self) -> bool {
         self.cases_failed == 0
     }
@@ -73,6 +82,24 @@ fn signed(v: f64) -> String {
 }
 
 fn row(c: &Check, suffix: &str) -> Row {
+    row_with(c, suffix, None)
+}
+
+fn row_with(c: &Check, suffix: &str, known: Option<&crate::known::Discrepancy>) -> Row {
+    let mut note = c.note.clone();
+    if let Some(d) = known {
+        let what = if c.status == Status::Fixed {
+            "listed as known but passes: remove its entry from validation/known_discrepancies.yaml"
+                .to_string()
+        } else {
+            format!("known discrepancy: {}", d.reason)
+        };
+        note = if note.is_empty() {
+            what
+        } else {
+            format!("{note} — {what}")
+        };
+    }
     Row {
         quantity: format!("{}{suffix}", c.quantity),
         value: format_number(c.value),
@@ -80,17 +107,30 @@ fn row(c: &Check, suffix: &str) -> Row {
         tolerance: c.tolerance.to_string(),
         unit: c.unit.clone(),
         margin: signed(c.margin()),
-        result: if c.pass { "pass" } else { "FAIL" },
-        note: c.note.clone(),
+        result: c.status.label(),
+        note,
     }
 }
 
 /// The checks of a case to print, with the number left out.
 fn shown_checks(r: &CaseResult, all: bool) -> (Vec<Row>, usize) {
     if all {
-        return (r.checks.iter().map(|c| row(c, "")).collect(), 0);
+        let known = crate::known::shipped();
+        return (
+            r.checks
+                .iter()
+                .map(|c| row_with(c, "", known.find(&r.id, &c.quantity)))
+                .collect(),
+            0,
+        );
     }
-    let mut rows: Vec<Row> = r.failed_checks().map(|c| row(c, "")).collect();
+    let known = crate::known::shipped();
+    let mut rows: Vec<Row> = r
+        .checks
+        .iter()
+        .filter(|c| c.status != Status::Pass)
+        .map(|c| row_with(c, "", known.find(&r.id, &c.quantity)))
+        .collect();
     let mut shown = rows.len();
     if let Some(w) = r.worst().filter(|w| w.pass) {
         let suffix = if r.checks.len() > 1 {
@@ -156,8 +196,12 @@ pub fn table(results: &[CaseResult], opts: &TableOptions) -> String {
     };
     let mut out = line(&head);
     for (r, rows, hidden) in &groups {
+        let known = r.known_checks().count();
         let status = match (&r.error, r.passed()) {
             (Some(_), _) => "ERROR".to_string(),
+            (None, true) if known > 0 => {
+                format!("pass with {} known of {} checks", known, r.checks.len())
+            }
             (None, true) => format!("pass, {}", count(r.checks.len(), "check")),
             (None, false) => format!(
                 "FAIL, {} of {} checks",
@@ -198,14 +242,15 @@ pub fn table(results: &[CaseResult], opts: &TableOptions) -> String {
     out
 }
 
-/// "N cases, M checks: … pass, … FAIL (in cases …)".
+/// "N cases, M checks: … pass, … known, … fail (in cases …)".
 pub fn summary_line(results: &[CaseResult]) -> String {
     let s = Summary::of(results);
     let mut text = format!(
-        "{}, {}: {} pass, {} fail",
+        "{}, {}: {} pass, {} known, {} fail",
         count(s.cases, "case"),
         count(s.checks, "check"),
-        s.checks - s.checks_failed,
+        s.checks - s.checks_failed - s.checks_known,
+        s.checks_known,
         s.checks_failed
     );
     match s.errors {
@@ -215,8 +260,10 @@ pub fn summary_line(results: &[CaseResult]) -> String {
             let _ = write!(text, ", {n} cases could not run");
         }
     }
-    if s.passed() {
+    if s.passed() && s.checks_known == 0 {
         text.push_str(" — all cases pass");
+    } else if s.passed() {
+        text.push_str(" — no failure beyond the known discrepancies");
     } else {
         let failed: Vec<&str> = results
             .iter()
@@ -226,6 +273,130 @@ pub fn summary_line(results: &[CaseResult]) -> String {
         let _ = write!(text, " — FAILED: {}", failed.join(", "));
     }
     text
+}
+
+/// Markdown cells hold no pipes or line breaks.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|").replace('\n', " ")
+}
+
+/// The results as a Markdown page: one row per case (checks, result, worst margin), then every
+/// known discrepancy with its reason, evidence and review date. No wall times, so that the page
+/// is the same on every run of the same build (`docs/validation.md` is checked to be current).
+pub fn markdown(results: &[CaseResult], known: &Known) -> String {
+    let s = Summary::of(results);
+    let mut out = String::new();
+    out.push_str("# Validation\n\n");
+    out.push_str(
+        "Generated by `engine validate --markdown` from the validation cases that run by \
+         default (`--slow` adds the long ones). A check passes when its value lies inside its \
+         tolerance of the reference; a check outside it is KNOWN only when \
+         `validation/known_discrepancies.yaml` lists it with its reason and evidence, and \
+         FAIL otherwise. `engine validate` exits 0 when nothing but known discrepancies \
+         fails; a listed check that passes is FIXED and fails, so that the list stays true.\n\n",
+    );
+    let _ = writeln!(out, "**{}**\n", summary_line(results));
+    let _ = writeln!(
+        out,
+        "{} cases pass, {} pass with known discrepancies, {} fail.\n",
+        s.cases - s.cases_failed - s.cases_known,
+        s.cases_known,
+        s.cases_failed
+    );
+    out.push_str("| case | what | source | checks | result | worst check (margin) |\n");
+    out.push_str("|---|---|---|---|---|---|\n");
+    for r in results {
+        let known_n = r.known_checks().count();
+        let result = match (&r.error, r.passed()) {
+            (Some(_), _) => "ERROR".to_string(),
+            (None, true) if known_n > 0 => format!("pass, {known_n} known"),
+            (None, true) => "pass".to_string(),
+            (None, false) => format!("FAIL ({})", r.failed_checks().count()),
+        };
+        let worst = r.worst().map_or_else(String::new, |w| {
+            format!("{} ({})", w.quantity, signed(w.margin()))
+        });
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {} | {} | {} |",
+            r.id,
+            cell(&r.title),
+            cell(&r.source),
+            r.checks.len(),
+            result,
+            cell(&worst)
+        );
+    }
+    let listed: Vec<(&CaseResult, &Check)> = results
+        .iter()
+        .flat_map(|r| {
+            r.checks
+                .iter()
+                .filter(|c| matches!(c.status, Status::Known | Status::Fixed))
+                .map(move |c| (r, c))
+        })
+        .collect();
+    out.push_str("\n## Known discrepancies\n\n");
+    if listed.is_empty() {
+        out.push_str("None.\n");
+    } else {
+        out.push_str(
+            "| case | check | value | reference | tolerance | status | reason | evidence | reviewed |\n",
+        );
+        out.push_str("|---|---|---|---|---|---|---|---|---|\n");
+        for (r, c) in listed {
+            let d = known.find(&r.id, &c.quantity);
+            let _ = writeln!(
+                out,
+                "| `{}` | {} | {}{} | {} | {} | {} | {} | {} | {} |",
+                r.id,
+                cell(&c.quantity),
+                format_number(c.value),
+                if c.unit == "-" {
+                    String::new()
+                } else {
+                    format!(" {}", cell(&c.unit))
+                },
+                format_number(c.reference),
+                c.tolerance,
+                c.status.label(),
+                cell(d.map_or("", |d| d.reason.as_str())),
+                cell(d.map_or("", |d| d.evidence.as_str())),
+                d.map_or("", |d| d.date.as_str()),
+            );
+        }
+    }
+    out
+}
+
+/// The known discrepancies that applied to `results`, one paragraph each, for the end of the
+/// text table.
+pub fn known_list(results: &[CaseResult], known: &Known) -> String {
+    let mut out = String::new();
+    for d in &known.entries {
+        let hit = results.iter().find(|r| r.id == d.case).and_then(|r| {
+            r.checks
+                .iter()
+                .find(|c| c.quantity == d.check)
+                .map(|c| (r, c))
+        });
+        let Some((_, c)) = hit else { continue };
+        let _ = writeln!(
+            out,
+            "  {} {} / {}: {}\n      evidence: {} (reviewed {})",
+            c.status.label(),
+            d.case,
+            d.check,
+            d.reason,
+            d.evidence,
+            d.date
+        );
+    }
+    if out.is_empty() {
+        out
+    } else {
+        format!("known discrepancies (validation/known_discrepancies.yaml):\n{out}")
+    }
 }
 
 /// One check as a flat record: the JSON form of the results.
@@ -243,10 +414,16 @@ pub struct Record {
     pub lower: Option<f64>,
     pub upper: Option<f64>,
     pub unit: String,
+    /// Inside the tolerance.
     pub pass: bool,
+    /// pass, fail, known (outside, listed) or fixed (listed, inside: fails).
+    pub status: Status,
     /// Distance to the nearer limit, positive inside.
     pub margin: Option<f64>,
     pub note: String,
+    /// The known-discrepancy entry's reason, for KNOWN and FIXED checks.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub known_reason: String,
 }
 
 impl Record {
@@ -272,7 +449,9 @@ impl Record {
             && self.quantity == other.quantity
             && self.unit == other.unit
             && self.pass == other.pass
+            && self.status == other.status
             && self.note == other.note
+            && self.known_reason == other.known_reason
             && close(self.value, other.value)
             && close(self.reference, other.reference)
             && close(self.lower, other.lower)
@@ -289,6 +468,11 @@ fn finite(v: f64) -> Option<f64> {
 /// Flat records of every check; a case that could not run gives one failing record with the
 /// error as its note.
 pub fn records(results: &[CaseResult]) -> Vec<Record> {
+    records_with(results, crate::known::shipped())
+}
+
+/// [`records`] with the reasons taken from `known`.
+pub fn records_with(results: &[CaseResult], known: &Known) -> Vec<Record> {
     let mut out = Vec::new();
     for r in results {
         let base = |quantity: String, note: String| Record {
@@ -303,8 +487,10 @@ pub fn records(results: &[CaseResult]) -> Vec<Record> {
             upper: None,
             unit: String::new(),
             pass: false,
+            status: Status::Fail,
             margin: None,
             note,
+            known_reason: String::new(),
         };
         if let Some(e) = &r.error {
             out.push(base("case run".to_string(), e.clone()));
@@ -319,7 +505,12 @@ pub fn records(results: &[CaseResult]) -> Vec<Record> {
                 upper: finite(hi),
                 unit: c.unit.clone(),
                 pass: c.pass,
+                status: c.status,
                 margin: finite(c.margin()),
+                known_reason: known
+                    .find(&r.id, &c.quantity)
+                    .map(|d| d.reason.clone())
+                    .unwrap_or_default(),
                 ..base(c.quantity.clone(), c.note.clone())
             });
         }
@@ -397,13 +588,55 @@ mod tests {
         let last = t.lines().last().unwrap();
         assert_eq!(
             last,
-            "3 cases, 5 checks: 3 pass, 2 fail, 1 case could not run — FAILED: b.two, c.err"
+            "3 cases, 5 checks: 3 pass, 0 known, 2 fail, 1 case could not run — FAILED: b.two, c.err"
         );
         let all = table(&r, &TableOptions { all_checks: true });
         assert!(
             all.contains("x at 1 mm") && all.contains("case note"),
             "{all}"
         );
+    }
+
+    #[test]
+    fn listed_failures_are_known_and_a_listed_pass_is_fixed() {
+        let known = Known::parse(
+            "- {case: k.one, check: x, reason: below resolution, evidence: measured, date: 2026-12-22}\n\
+             - {case: k.one, check: y, reason: old, evidence: old, date: 2026-12-22}\n",
+        )
+        .unwrap();
+        let r = vec![
+            Case::new("k.one", "Known", "Source K", || {
+                Ok(vec![
+                    Check::new("x", 2.0, 1.0, Tolerance::Absolute(0.1), "m"),
+                    Check::new("y", 1.0, 1.0, Tolerance::Absolute(0.1), "m"),
+                    Check::new("z", 1.0, 1.0, Tolerance::Absolute(0.1), "m"),
+                ]
+                .into())
+            })
+            .run_with(&known),
+        ];
+        let st: Vec<Status> = r[0].checks.iter().map(|c| c.status).collect();
+        assert_eq!(st, [Status::Known, Status::Fixed, Status::Pass]);
+        // FIXED fails the case; KNOWN alone would not
+        assert!(!r[0].passed());
+        let s = Summary::of(&r);
+        assert_eq!((s.checks_known, s.checks_failed), (1, 1));
+        let recs = records_with(&r, &known);
+        assert_eq!(recs[0].status, Status::Known);
+        assert_eq!(recs[0].known_reason, "below resolution");
+        let md = markdown(&r, &known);
+        assert!(md.contains("| `k.one` | x | 2.000 m | 1.000 | ±0.1 | KNOWN | below resolution | measured | 2026-12-22 |"), "{md}");
+        assert!(md.contains("FIXED"), "{md}");
+        let list = known_list(&r, &known);
+        assert!(list.contains("KNOWN k.one / x: below resolution"), "{list}");
+        let only_known = vec![
+            Case::new("k.one", "Known", "Source K", || {
+                Ok(vec![Check::new("x", 2.0, 1.0, Tolerance::Absolute(0.1), "m")].into())
+            })
+            .run_with(&known),
+        ];
+        assert!(Summary::of(&only_known).passed());
+        assert!(summary_line(&only_known).ends_with("no failure beyond the known discrepancies"));
     }
 
     #[test]

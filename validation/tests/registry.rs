@@ -1,11 +1,12 @@
-//! The registry of validation cases: well-formed ids, a cheap subset that runs and returns
-//! checks, JSON records that round-trip, and the honesty of the E3 report. The full registry
-//! runs in `engine validate` (and in the ignored test at the end), not in `cargo test`.
+//! The registry of validation cases: well-formed ids; the gate (every case runs, and nothing
+//! fails but the reviewed known discrepancies); `docs/validation.md` current; JSON records
+//! that round-trip; and the honesty of the E3 report.
 
 use std::collections::HashSet;
+use std::sync::OnceLock;
 
-use validation::report::{Record, json, records};
-use validation::{CaseResult, all_cases, run_cases, select};
+use validation::report::{Record, json, markdown, records};
+use validation::{CaseResult, Known, Status, Summary, all_cases, run_cases, select};
 
 /// Cheap cases, one or more per family.
 const SUBSET: &[&str] = &[
@@ -43,7 +44,7 @@ fn ids_are_unique_dotted_and_every_case_has_a_title_and_source() {
         assert!(!c.id.contains(char::is_whitespace), "{}", c.id);
         assert!(!c.title.is_empty() && !c.source.is_empty(), "{}", c.id);
     }
-    // the families the issue asks for
+    // the families the suite must keep
     for family in [
         "en15302.annex_e.E",
         "en15302.annex_d.E",
@@ -76,21 +77,116 @@ fn ids_are_unique_dotted_and_every_case_has_a_title_and_source() {
     assert_eq!((e_cases, d_cases), (9, 9));
 }
 
+/// Every case of the registry, run once for the tests of this file (about 3 s in release).
+fn full_registry() -> &'static [CaseResult] {
+    static RESULTS: OnceLock<Vec<CaseResult>> = OnceLock::new();
+    RESULTS.get_or_init(|| {
+        let all = all_cases();
+        let sel = select(&all, &[], true);
+        run_cases(&sel.cases, validation::default_threads())
+    })
+}
+
+/// The gate: every case runs and returns checks, and no check fails unless the reviewed list
+/// of known discrepancies names it; a listed check that passes (FIXED) fails here too, and so
+/// does an entry that names no check. Undoing a real fix, or a tolerance drifting, fails
+/// `cargo test` here.
 #[test]
-fn a_cheap_subset_runs_and_every_case_returns_checks() {
+fn every_case_runs_and_only_listed_discrepancies_fail() {
+    let results = full_registry();
+    let mut failures = Vec::new();
+    for r in results {
+        if let Some(e) = &r.error {
+            failures.push(format!("{}: could not run: {e}", r.id));
+        }
+        if r.checks.is_empty() {
+            failures.push(format!("{}: no checks", r.id));
+        }
+        for c in r.failed_checks() {
+            failures.push(format!(
+                "{} / {}: {} (value {}, reference {}, tolerance {})",
+                r.id,
+                c.quantity,
+                c.status.label(),
+                c.value,
+                c.reference,
+                c.tolerance
+            ));
+        }
+    }
+    let known = Known::shipped();
+    for d in known.stale(results) {
+        failures.push(format!(
+            "known_discrepancies.yaml: {} / {} names no check",
+            d.case, d.check
+        ));
+    }
+    // every listed entry belongs to a case of the registry
+    for d in &known.entries {
+        if !results.iter().any(|r| r.id == d.case) {
+            failures.push(format!(
+                "known_discrepancies.yaml: no case {} ({})",
+                d.case, d.check
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(Summary::of(results).passed());
+}
+
+/// A check's status follows its tolerance and the list, nothing else: KNOWN exactly for the
+/// listed checks outside their tolerance.
+#[test]
+fn known_status_exactly_for_the_listed_checks_outside_their_tolerance() {
+    let known = Known::shipped();
+    let mut n_known = 0;
+    for r in full_registry() {
+        for c in &r.checks {
+            let listed = known.find(&r.id, &c.quantity).is_some();
+            let expected = match (c.tolerance.contains(c.value, c.reference), listed) {
+                (true, false) => Status::Pass,
+                (false, false) => Status::Fail,
+                (false, true) => Status::Known,
+                (true, true) => Status::Fixed,
+            };
+            assert_eq!(c.status, expected, "{} / {}", r.id, c.quantity);
+            n_known += usize::from(c.status == Status::Known);
+        }
+    }
+    assert_eq!(n_known, known.entries.len());
+}
+
+/// `docs/validation.md` is what `engine validate --markdown` prints for this build. To
+/// regenerate it: `engine validate --markdown > docs/validation.md`.
+#[test]
+fn docs_validation_md_is_current() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/validation.md");
+    let expected = markdown(full_registry(), &Known::shipped());
+    let current = std::fs::read_to_string(path).unwrap_or_default();
+    if current != expected {
+        let first = current
+            .lines()
+            .zip(expected.lines())
+            .position(|(a, b)| a != b)
+            .map_or(current.lines().count().min(expected.lines().count()), |k| k);
+        panic!(
+            "docs/validation.md is not current (first difference at line {}): regenerate it \
+             with `engine validate --markdown > docs/validation.md`\n  file: {:?}\n  now:  {:?}",
+            first + 1,
+            current.lines().nth(first),
+            expected.lines().nth(first)
+        );
+    }
+}
+
+#[test]
+fn the_cheap_subset_returns_checks_with_quantities_and_units() {
     let results = run_subset();
     assert!(results.len() >= SUBSET.len(), "{} results", results.len());
     for r in &results {
         assert!(r.error.is_none(), "{}: {:?}", r.id, r.error);
         assert!(!r.checks.is_empty(), "{} returned no checks", r.id);
         for c in &r.checks {
-            // pass is what the tolerance says, nothing else
-            assert_eq!(
-                c.pass,
-                c.tolerance.contains(c.value, c.reference),
-                "{}",
-                r.id
-            );
             assert!(!c.quantity.is_empty() && !c.unit.is_empty(), "{}", r.id);
         }
         assert!(r.worst().is_some());
@@ -130,6 +226,7 @@ fn json_records_round_trip_and_carry_every_field() {
         "upper",
         "unit",
         "pass",
+        "status",
         "margin",
         "note",
     ] {
@@ -137,16 +234,15 @@ fn json_records_round_trip_and_carry_every_field() {
     }
 }
 
-/// The Annex D chain of E3 is reported as it is: whatever fails is marked FAIL, and the
-/// investigation's note is attached only to failures at the amplitudes it documents.
+/// The Annex D chain of E3 is reported as it is: its failures are KNOWN only because the list
+/// names them, and each carries the investigation's note.
 #[test]
-fn e3_annex_d_failures_are_shown_with_their_note() {
-    let all = all_cases();
-    let sel = select(&all, &["en15302.annex_d.E3".to_string()], false);
-    let r = &run_cases(&sel.cases, 1)[0];
+fn e3_annex_d_failures_are_known_and_carry_their_note() {
+    let r = full_registry()
+        .iter()
+        .find(|r| r.id == "en15302.annex_d.E3")
+        .expect("the E3 chain");
     assert!(r.error.is_none(), "{:?}", r.error);
-    let failed: Vec<_> = r.failed_checks().collect();
-    assert_eq!(r.passed(), failed.is_empty());
     for c in &r.checks {
         if c.note.is_empty() {
             continue;
@@ -154,32 +250,21 @@ fn e3_annex_d_failures_are_shown_with_their_note() {
         assert!(!c.pass, "a note on a passing check: {}", c.quantity);
         assert!(c.note.contains("contact_geometry.md"), "{}", c.note);
     }
-    // today's documented state (validation/contact_geometry.md §2): four amplitudes outside
-    let outside: Vec<&str> = failed.iter().map(|c| c.quantity.as_str()).collect();
+    let outside: Vec<&str> = r
+        .checks
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| c.quantity.as_str())
+        .collect();
     println!("E3 Annex D chain outside the limits: {outside:?}");
-    for c in &failed {
+    for c in r.checks.iter().filter(|c| !c.pass) {
         assert!(!c.note.is_empty(), "undocumented failure: {}", c.quantity);
+        assert_eq!(c.status, Status::Known, "{}", c.quantity);
     }
-}
-
-/// Every case of the registry (about 0.3 s in the dev profile): each returns checks, and the
-/// only failures are the documented ones.
-#[test]
-#[ignore = "the full registry: run `engine validate --slow` instead, or this with --ignored"]
-fn every_case_returns_checks_and_only_documented_checks_fail() {
+    // run against an empty list, the same checks fail
     let all = all_cases();
-    let sel = select(&all, &[], true);
-    let results = run_cases(&sel.cases, validation::default_threads());
-    for r in &results {
-        assert!(r.error.is_none(), "{}: {:?}", r.id, r.error);
-        assert!(!r.checks.is_empty(), "{}", r.id);
-        for c in r.failed_checks() {
-            assert!(
-                !c.note.is_empty(),
-                "{}: {} fails without a note",
-                r.id,
-                c.quantity
-            );
-        }
-    }
+    let sel = select(&all, &["en15302.annex_d.E3".to_string()], false);
+    let bare = sel.cases[0].run_with(&Known::default());
+    assert_eq!(bare.failed_checks().count(), outside.len());
+    assert!(!bare.passed());
 }

@@ -1,7 +1,9 @@
-//! `engine validate [--json] [--filter PREFIX] [--slow] [--all]`: run the project's validation
-//! cases (the `validation` crate) and print one table — case, quantity, value, reference,
-//! tolerance, pass/fail, source — or, with `--json`, an array of one object per check.
-//! The exit code is 1 if any check fails or any case cannot run.
+//! `engine validate [--json | --markdown] [--filter PREFIX] [--slow] [--all]`: run the
+//! project's validation cases (the `validation` crate) and print one table — case, quantity,
+//! value, reference, tolerance, status, source — and the known discrepancies; with `--json`,
+//! an array of one object per check; with `--markdown`, the summary page `docs/validation.md`.
+//! The exit code is 1 if any check fails (FAIL, or FIXED: a listed discrepancy that now
+//! passes) or any case cannot run; known discrepancies alone exit 0.
 
 use std::fmt::Write as _;
 
@@ -15,6 +17,10 @@ pub struct ValidateArgs {
     /// Print the results as a JSON array (one object per check) instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Print a Markdown summary (one row per case, then the known discrepancies), as in
+    /// docs/validation.md.
+    #[arg(long, conflicts_with = "json")]
+    pub markdown: bool,
     /// Run only the cases whose id starts with PREFIX (comma-separated for several), e.g.
     /// `en15302`, `contact.fastsim`, `core.quarter_car`.
     #[arg(long, value_name = "PREFIX", value_delimiter = ',')]
@@ -27,7 +33,7 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub all: bool,
     /// List the case ids, titles and sources without running them.
-    #[arg(long, conflicts_with = "json")]
+    #[arg(long, conflicts_with_all = ["json", "markdown"])]
     pub list: bool,
 }
 
@@ -60,8 +66,12 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     let start = std::time::Instant::now();
     let results = validation::run_cases(&sel.cases, validation::default_threads());
     let passed = report::Summary::of(&results).passed();
+    let known = validation::known::shipped();
+    let stale = known.stale(&results);
     let text = if args.json {
         report::json(&results) + "\n"
+    } else if args.markdown {
+        report::markdown(&results, known)
     } else {
         let mut t = report::table(
             &results,
@@ -77,11 +87,22 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
                 sel.skipped_slow.join(", ")
             );
         }
+        let list = report::known_list(&results, known);
+        if !list.is_empty() {
+            t.push('\n');
+            t.push_str(&list);
+        }
         let _ = writeln!(t, "wall time {:.1} s", start.elapsed().as_secs_f64());
         t
     };
     print_out(&text)?;
-    Ok(passed)
+    for d in &stale {
+        eprintln!(
+            "validation/known_discrepancies.yaml: {} / {}: the case ran but has no such check",
+            d.case, d.check
+        );
+    }
+    Ok(passed && stale.is_empty())
 }
 
 /// Write to stdout; a closed pipe (`engine validate | head`) is not an error.

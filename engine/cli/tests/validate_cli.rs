@@ -1,12 +1,13 @@
-//! `engine validate`: the JSON records of the EN 15302 cases, the exit code that follows the
-//! checks, the table and its summary line, and a filter that matches nothing.
+//! `engine validate`: the JSON records of the EN 15302 cases with their statuses, exit code 0
+//! when only known discrepancies fail, the table with its summary line and the list of known
+//! discrepancies, the Markdown summary, and a filter that matches nothing.
 
 mod common;
 
 use common::{engine, text};
 
 #[test]
-fn validate_en15302_json_has_every_field_and_the_exit_code_follows_the_checks() {
+fn validate_en15302_json_has_every_field_and_only_known_discrepancies_fail() {
     let o = engine(&["validate", "--filter", "en15302", "--json"]);
     let out = text(&o.stdout);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap_or_else(|e| {
@@ -20,7 +21,7 @@ fn validate_en15302_json_has_every_field_and_the_exit_code_follows_the_checks() 
     // 9 Annex E cases and 9 Annex D chains, each with tens of amplitudes
     assert!(rows.len() > 18 * 40, "{} rows", rows.len());
     let mut cases = std::collections::BTreeSet::new();
-    let mut any_fail = false;
+    let mut known = Vec::new();
     for r in rows {
         let case = r["case"].as_str().expect("case");
         assert!(case.starts_with("en15302."), "{case}");
@@ -40,10 +41,25 @@ fn validate_en15302_json_has_every_field_and_the_exit_code_follows_the_checks() 
             r["upper"].as_f64().unwrap(),
         );
         assert_eq!(pass, lo <= x && x <= hi, "{case} {}", r["quantity"]);
-        any_fail |= !pass;
+        let status = r["status"].as_str().expect("status");
+        match status {
+            "pass" => assert!(pass, "{case} {}", r["quantity"]),
+            "known" => {
+                assert!(!pass, "{case} {}", r["quantity"]);
+                assert!(!r["known_reason"].as_str().unwrap_or("").is_empty());
+                known.push(format!("{case} / {}", r["quantity"].as_str().unwrap()));
+            }
+            other => panic!("{case} {}: status {other}", r["quantity"]),
+        }
     }
     assert_eq!(cases.len(), 18, "{cases:?}");
-    assert_eq!(o.status.code(), Some(i32::from(any_fail)));
+    // the four E3 Annex D amplitudes of validation/known_discrepancies.yaml, and nothing else
+    assert_eq!(known.len(), 4, "{known:?}");
+    assert!(
+        known.iter().all(|k| k.starts_with("en15302.annex_d.E3 / ")),
+        "{known:?}"
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
 }
 
 #[test]
@@ -63,8 +79,36 @@ fn validate_prints_a_table_grouped_by_case_with_a_summary() {
         .lines()
         .find(|l| l.starts_with("2 cases, "))
         .unwrap_or_else(|| panic!("no summary line: {out}"));
-    let passed = summary.ends_with("all cases pass");
-    assert_eq!(o.status.success(), passed, "{summary}");
+    assert!(summary.ends_with("all cases pass"), "{summary}");
+    assert_eq!(o.status.code(), Some(0));
+}
+
+/// The whole default suite: exit 0, the known discrepancies listed with their reasons.
+#[test]
+fn validate_exits_0_with_the_known_discrepancies_listed() {
+    let o = engine(&["validate"]);
+    let out = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{out}\n{}", text(&o.stderr));
+    assert!(
+        out.contains("no failure beyond the known discrepancies"),
+        "{out}"
+    );
+    assert!(
+        out.contains("known discrepancies (validation/known_discrepancies.yaml):"),
+        "{out}"
+    );
+    assert!(
+        out.contains("KNOWN en15302.annex_d.E3 / tan γe at ŷ = 2.5 mm: "),
+        "{out}"
+    );
+    let o = engine(&["validate", "--markdown", "--filter", "safety"]);
+    assert_eq!(o.status.code(), Some(0));
+    let md = text(&o.stdout);
+    assert!(md.starts_with("# Validation\n"), "{md}");
+    assert!(
+        md.contains("| `safety.nadal` | Nadal's derailment limit |"),
+        "{md}"
+    );
 }
 
 #[test]

@@ -319,8 +319,7 @@ pub fn cases() -> Vec<Case> {
             "Seed section 4: PSD peaks of the Corail's accelerations at 114 km/h",
             SEED_PSD_SOURCE,
             corail_psd_peaks,
-        )
-        .slow(),
+        ),
         Case::new(
             "seed.section2.single_wheelset",
             "Seed section 2: the single wheelset released from 5 mm, without and with creep forces",

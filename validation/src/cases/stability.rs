@@ -513,8 +513,7 @@ pub fn cases() -> Vec<Case> {
             "Coned wheelset, creep ×1000, no suspension: kinematic wavelength of a free run",
             "Klingel 1883: L = 2π√(r0 b/λ) (Wickens 2003 §2; docs/sources.md [Klingel 1883])",
             klingel_run,
-        )
-        .slow(),
+        ),
         Case::new(
             "stability.critical_speed.suspended_wheelset",
             "Suspended coned wheelset: linear critical speed and hunting frequency from the engine's eigenvalues",
