@@ -60,7 +60,7 @@ impl SourceFile {
 
     /// One-based line and column (in characters) of a byte offset.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
-        let offset = offset.min(self.text.len());
+        let offset = char_floor(&self.text, offset);
         let line = match self.line_starts.binary_search(&offset) {
             Ok(i) => i,
             Err(i) => i - 1,
@@ -80,6 +80,15 @@ impl SourceFile {
             .nth(col.saturating_sub(1))
             .map_or(self.text.len(), |(i, _)| start + i)
     }
+}
+
+/// The largest character boundary of `text` at or below `offset` (clamped to its length).
+fn char_floor(text: &str, offset: usize) -> usize {
+    let mut i = offset.min(text.len());
+    while !text.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
 }
 
 /// Where a diagnostic points.
@@ -184,8 +193,10 @@ impl Diagnostic {
         if let Location::Span { source, span } = &self.location {
             let (line, col) = source.line_col(span.start);
             if let Some(text) = source.text.lines().nth(line - 1) {
-                let width = source.text
-                    [span.start.min(source.text.len())..span.end.min(source.text.len())]
+                // spans from parsers may end inside a multi-byte character or before they start
+                let start = char_floor(&source.text, span.start);
+                let end = char_floor(&source.text, span.end).max(start);
+                let width = source.text[start..end]
                     .lines()
                     .next()
                     .map_or(1, |s| s.chars().count().max(1));
@@ -294,5 +305,34 @@ mod tests {
         let r = d.render();
         assert!(r.contains("2 | mass: -3"), "{r}");
         assert!(r.contains("^^"), "{r}");
+    }
+
+    /// Every span over text with multi-byte characters (a byte-order mark, `×`, `µ`, `é`),
+    /// whatever bytes it starts and ends on, even reversed or past the end, renders without a
+    /// panic and with a caret on the right line.
+    #[test]
+    fn spans_inside_multibyte_characters_render() {
+        let text = "\u{feff}name: x\nk: 2 × 10 µm # é\n".to_string();
+        let src = SourceFile::new("m.yaml", text.clone());
+        let n = text.len();
+        for start in 0..=n + 2 {
+            for end in [
+                0,
+                start.saturating_sub(1),
+                start,
+                start + 1,
+                start + 2,
+                n,
+                n + 5,
+            ] {
+                let d = Diagnostic::new(Location::span(&src, Span::new(start, end)), "bad");
+                let r = d.render();
+                assert!(r.starts_with("m.yaml:"), "{r}");
+                let (line, _) = src.line_col(start);
+                if line <= 2 {
+                    assert!(r.contains('^'), "{start}..{end}: {r}");
+                }
+            }
+        }
     }
 }
