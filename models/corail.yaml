@@ -1,14 +1,14 @@
 # The SNCF Corail coach on two Y 32 bogies: 27 degrees of freedom, running at 114 km/h over
-# random irregularities of a tangent track -- the vehicle of the seed paper (M. Touati,
+# random irregularities of a tangent track -- the vehicle of Touati et al. 2018 (M. Touati,
 # N. Lamdouar, A. Bouyahyaoui (2018), "Railway vehicle response under random irregularities on
 # a tangent track -- nonlinear 3D multi-body modelling", IJMET 9(7):944-956, sections 3-4).
 #
-# Degrees of freedom (seed section 3.2): car body and both bogie frames in lateral, vertical,
+# Degrees of freedom (Touati et al. 2018, section 3.2): car body and both bogie frames in lateral, vertical,
 # roll, pitch and yaw (3 x 5); four wheelsets in lateral, roll and yaw with the vertical
 # following the track (4 x 3) = 27.
 #
 # Where the numbers come from (full citations in docs/sources.md):
-# - wheelsets: the seed's Table 1 (mass, inertias, r0 = 0.445 m) -- docs/sources.md [Touati 2018];
+# - wheelsets: the paper's Table 1 (mass, inertias, r0 = 0.445 m) -- docs/sources.md [Touati 2018];
 # - the Y 32's frame mass and inertias, suspension rates, heights and spacings are not public
 #   (docs/sources.md [Corail public data]): they are substituted by Manchester Benchmark
 #   Vehicle 1 (S. Iwnicki (1998), Manchester benchmarks for rail vehicle simulation, Vehicle
@@ -16,26 +16,26 @@
 #   the paper -- docs/sources.md [Iwnicki 1998]);
 # - car body: MBV1 (32 t), consistent with the Corail's 42 t tare (42 t less two MBV1 bogies
 #   leaves 29.5 t for the body; docs/sources.md [Iwnicki 1998]).
-# Nothing here is tuned to the seed's PSD peaks.
+# Nothing here is tuned to the paper's PSD peaks.
 #
-# Track: the seed's recording (Casablanca-Settat, km 53+250 to 55+000, 1750 m, alignment and
+# Track: the paper's recording (Casablanca-Settat, km 53+250 to 55+000, 1750 m, alignment and
 # level filtered to 3-70 m) is not available. This model runs on a SYNTHETIC track from the
 # German low-disturbance spectrum (a spectrum realistic for a main line at 114 km/h), random
-# phases with seed 1, band 3-70 m as in the seed. Its PSD peaks are therefore not expected to
-# reproduce the seed's measurement in detail; the report says so.
+# phases with seed 1, band 3-70 m as in the paper. Its PSD peaks are therefore not expected to
+# reproduce the paper's measurement in detail; the report says so.
 # Frames and signs: NOTATION.md (x forward, y left, z up).
 name: corail
 description: >
   SNCF Corail coach on Y 32 bogies (27 DOF): car body and bogie frames in y, z, roll, pitch,
   yaw; four wheelsets in y, roll, yaw following the track vertically; S1002 wheels on 54E1
   rails 1:20 with Kalker's linear creep theory; 114 km/h on a synthetic German-low track
-  filtered to 3-70 m (1750 m, the length of the seed's section).
+  filtered to 3-70 m (1750 m, the length of the measured section of Touati et al. 2018).
 
 parameters:
   # ---- running
-  V: 114 / 3.6             # m/s, the seed's measured run (section 3.3, constant 114 km/h)
+  V: 114 / 3.6             # m/s, the paper's measured run (section 3.3, constant 114 km/h)
 
-  # ---- wheelsets (seed Table 1)
+  # ---- wheelsets (Touati et al. 2018, Table 1)
   m_w: 2000                # kg
   Iwx: 980                 # kg m^2, roll
   Iwy: 84                  # kg m^2, spin
@@ -83,7 +83,7 @@ parameters:
                            #   vehicle: taken per bogie here (section 3 flag)
   stop_play: 0.025         # m, lateral bump-stop free play (MBV1)
 
-  # ---- track and contact (seed section 2; EN 13715 wheelset, 1360 mm flange backs)
+  # ---- track and contact (Touati et al. 2018, section 2; EN 13715 wheelset, 1360 mm flange backs)
   gauge: 1.435             # m
   flange_back: 1.360       # m
   friction: 0.4            # wheel-rail friction for the Nadal limit (dry rail, docs/sources.md [Johnson 1985])
@@ -148,7 +148,7 @@ templates:
          to: {body: carbody, at: [x, 0, h_stop - h_c]},
          table: [[0.005, 600], [0.010, 1760], [0.015, 3730], [0.020, 6870], [0.025, 11580],
                  [0.030, 17170], [0.035, 29200], [0.040, 230000]]}
-      # wheel-rail contact (seed section 2): S1002 on 54E1 inclined 1:20, Kalker linear creep,
+      # wheel-rail contact (Touati et al. 2018, section 2): S1002 on 54E1 inclined 1:20, Kalker linear creep,
       # wheelset vertical following the track with the loads from its vertical equilibrium
       - {name: contact1, type: wheel_rail, wheelset: ws1, wheel: S1002, rail: 54E1,
          inclination: "1:20", gauge: gauge, flange_back: flange_back, radius: r0,
@@ -168,7 +168,7 @@ instances:
   - {name: front, template: bogie, parameters: {x: a}}
   - {name: rear, template: bogie, parameters: {x: -a}}
 
-# The seed's sensors (section 3.3): the leading wheelset (left axlebox), the bogie, and the
+# The paper's sensors (section 3.3): the leading wheelset (left axlebox), the bogie, and the
 # compartment in the middle of the car body; plus the floor points above the bogie centres
 # (EN 12299 measuring positions) and the wheel forces for running safety.
 outputs:
@@ -206,9 +206,9 @@ outputs:
 track:
   spectrum: german-low     # ORE B176 / DB low-disturbance spectrum (track::spectra); synthetic
   seed: 1
-  length: 1750 + 2 * (a + c) + 1   # m: the seed's 1750 m under every wheelset, plus the car
+  length: 1750 + 2 * (a + c) + 1   # m: the paper's 1750 m under every wheelset, plus the car
   dx: 0.25                 # m, EN 13848-1 sampling step
-  band: [3, 70]            # m, the seed's filter band (section 3.1)
+  band: [3, 70]            # m, the paper's filter band (section 3.1)
   start: a + c + 0.5       # m: the rear wheelset starts on the record
 
 simulation:
@@ -229,19 +229,19 @@ simulation:
 
 # Post-processing (engine::analysis; processing choices documented there and in report.md).
 analysis:
-  # the seed's sensors: accelerations of the leading wheelset, the front bogie and the car
+  # the paper's sensors: accelerations of the leading wheelset, the front bogie and the car
   # body's middle compartment (section 3.3)
   channels: [ws_ay, bogie_ay, bogie_az, floor_centre_ay, floor_centre_az]
-  lowpass_hz: 10           # the seed's low-pass before its PSDs (section 4)
-  peak_min_hz: 0.5         # the seed ignores the lowest, curve-induced peak; the 3-70 m band
+  lowpass_hz: 10           # the paper's low-pass before its PSDs (section 4)
+  peak_min_hz: 0.5         # the paper ignores the lowest, curve-induced peak; the 3-70 m band
                            #   starts at V/70 m = 0.45 Hz at 114 km/h
   psd: {segment_s: 10, overlap: 0.5, window: hann, detrend: linear}   # Welch: 0.1 Hz resolution
   plots:
-    - {title: "Wheelset lateral acceleration (seed figures 28-29)", file: wheelset_lateral, channels: [ws_ay]}
-    - {title: "Bogie lateral acceleration (seed figures 30-31)", file: bogie_lateral, channels: [bogie_ay]}
-    - {title: "Car-body lateral acceleration (seed figures 31-32)", file: carbody_lateral, channels: [floor_centre_ay]}
-    - {title: "Bogie vertical acceleration (seed section 4.2.1)", file: bogie_vertical, channels: [bogie_az]}
-    - {title: "Car-body vertical acceleration (seed section 4.2.2)", file: carbody_vertical, channels: [floor_centre_az]}
+    - {title: "Wheelset lateral acceleration (Touati et al. 2018, figures 28-29)", file: wheelset_lateral, channels: [ws_ay]}
+    - {title: "Bogie lateral acceleration (Touati et al. 2018, figures 30-31)", file: bogie_lateral, channels: [bogie_ay]}
+    - {title: "Car-body lateral acceleration (Touati et al. 2018, figures 31-32)", file: carbody_lateral, channels: [floor_centre_ay]}
+    - {title: "Bogie vertical acceleration (Touati et al. 2018, section 4.2.1)", file: bogie_vertical, channels: [bogie_az]}
+    - {title: "Car-body vertical acceleration (Touati et al. 2018, section 4.2.2)", file: carbody_vertical, channels: [floor_centre_az]}
   time_plots:
     - {title: "Leading wheelset and bogie lateral displacement", file: lateral, channels: [front.ws1.y, front.frame.y, carbody.y]}
     - {title: "Leading wheelset lateral displacement relative to the track", file: ws_y_rel, channels: [front.contact1.y_rel]}
@@ -256,15 +256,15 @@ analysis:
       - {name: front.ws2, y_left: front.contact2.left.Y, q_left: front.contact2.left.N, y_right: front.contact2.right.Y, q_right: front.contact2.right.N}
       - {name: rear.ws1, y_left: rear.contact1.left.Y, q_left: rear.contact1.left.N, y_right: rear.contact1.right.Y, q_right: rear.contact1.right.N}
       - {name: rear.ws2, y_left: rear.contact2.left.Y, q_left: rear.contact2.left.N, y_right: rear.contact2.right.Y, q_right: rear.contact2.right.N}
-  # the seed's PSD peaks (section 4, figures 28-32; docs/sources.md [Touati 2018])
+  # the paper's PSD peaks (section 4, figures 28-32; docs/sources.md [Touati 2018])
   references:
-    - {label: wheelset lateral, channel: ws_ay, values: {seed model: 4.38, seed measurement: 4.93},
+    - {label: wheelset lateral, channel: ws_ay, values: {"model (Touati et al. 2018)": 4.38, "measurement (Touati et al. 2018)": 4.93},
        source: "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7), section 4 (figures 28-32)"}
-    - {label: bogie lateral, channel: bogie_ay, values: {seed model: 4.30, seed measurement: 4.67},
+    - {label: bogie lateral, channel: bogie_ay, values: {"model (Touati et al. 2018)": 4.30, "measurement (Touati et al. 2018)": 4.67},
        source: "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7), section 4 (figures 28-32)"}
-    - {label: bogie vertical, channel: bogie_az, values: {seed model: 4.30, seed measurement: 4.78},
+    - {label: bogie vertical, channel: bogie_az, values: {"model (Touati et al. 2018)": 4.30, "measurement (Touati et al. 2018)": 4.78},
        source: "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7), section 4 (figures 28-32)"}
-    - {label: car-body vertical, channel: floor_centre_az, values: {seed model: 1.10, seed measurement: 1.26},
+    - {label: car-body vertical, channel: floor_centre_az, values: {"model (Touati et al. 2018)": 1.10, "measurement (Touati et al. 2018)": 1.26},
        source: "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7), section 4 (figures 28-32)"}
   report_notes:
     - "Suspension, frame and car-body data are the documented Manchester Benchmark Vehicle 1
@@ -272,11 +272,11 @@ analysis:
       public. Modes set by the suspension (bogie bounce near 7.5 Hz, car-body bounce near
       1.1 Hz, estimated from those values) follow from those substitutes, not from the Y 32."
     - "The track is synthetic (German low-disturbance spectrum, seed 1, 3-70 m), not the
-      seed's recording of Casablanca-Settat km 53+250 to 55+000, which is not available: the
+      recording of Casablanca-Settat km 53+250 to 55+000 of Touati et al. 2018, which is not available: the
       excitation has the right kind of spectrum but not the measured one."
-    - "The seed does not say at which speed its model PSDs were computed (its Table 1 gives
+    - "Touati et al. 2018 do not say at which speed their model PSDs were computed (their Table 1 gives
       160 km/h, the measured run is at 114 km/h); this model runs at 114 km/h."
-    - "Kalker's linear creep law without saturation, as in the seed; the contact geometry is
+    - "Kalker's linear creep law without saturation, as in Touati et al. 2018; the contact geometry is
       the full nonlinear S1002/54E1 1:20 table (tread and flange), not a constant conicity."
     - "No yaw dampers (none documented for the 114/160 km/h Corail); the floor points for
       comfort are at an assumed 1.20 m above rail."

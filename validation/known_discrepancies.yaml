@@ -49,8 +49,8 @@
     puts it at 6.7057 mm, where the check passes (validation/contact_geometry.md §2).
   date: 2026-12-22
 
-- case: seed.corail.psd_peaks
-  check: wheelset lateral PSD peak vs seed measurement
+- case: touati2018.corail.psd_peaks
+  check: wheelset lateral PSD peak vs measurement (Touati et al. 2018)
   reason: >-
     The Y 32 bogie's suspension and frame data are not public; the model uses the Manchester
     Benchmark Vehicle 1 substitutes (Iwnicki 1998) on a synthetic German-low track, not the
@@ -61,8 +61,8 @@
     data, agrees within 5 % (docs/models.md, Corail).
   date: 2026-12-22
 
-- case: seed.corail.psd_peaks
-  check: bogie lateral PSD peak vs seed measurement
+- case: touati2018.corail.psd_peaks
+  check: bogie lateral PSD peak vs measurement (Touati et al. 2018)
   reason: >-
     The substitute (Manchester Benchmark Vehicle 1) primary and secondary suspension, as for the
     wheelset lateral peak.
@@ -70,8 +70,8 @@
     3.38 Hz against the measured 4.67 Hz and the paper's model 4.30 Hz (docs/models.md, Corail).
   date: 2026-12-22
 
-- case: seed.corail.psd_peaks
-  check: bogie vertical PSD peak vs seed measurement
+- case: touati2018.corail.psd_peaks
+  check: bogie vertical PSD peak vs measurement (Touati et al. 2018)
   reason: >-
     With the substitute suspension the bogie bounce mode lies near 7.4 Hz, so the paper's
     4.30 Hz "bogie vertical" peak cannot be that mode in this model.

@@ -1,5 +1,5 @@
-//! Post-processing cost on the Corail-sized case: 55 s at 200 Hz (the seed's 1750 m at
-//! 114 km/h), 27 channels; and the modes of a 54-state matrix (27 degrees of freedom).
+//! Post-processing cost on the Corail-sized case: 55 s at 200 Hz (the 1750 m of Touati et al.
+//! 2018 at 114 km/h), 27 channels; and the modes of a 54-state matrix (27 degrees of freedom).
 
 use std::f64::consts::PI;
 

@@ -1,4 +1,4 @@
-//! Contact geometry and conicity benchmarks (issue 3, point 8): a full S1002/54E1 contact
+//! Contact geometry and conicity benchmarks: a full S1002/54E1 contact
 //! table (301 positions, with roll) and a 65-amplitude conicity curve from a Δr table.
 //!
 //! Run: `cargo bench -p engine --bench contact_geometry`.

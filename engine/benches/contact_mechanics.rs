@@ -1,6 +1,6 @@
 //! Contact mechanics benchmarks: one Hertz + Kalker-linear-with-saturation evaluation with its
 //! Jacobian (target: part of a ≤ 200 ns wheel–rail contact evaluation), and one FASTSIM
-//! evaluation (target ≤ 10 µs at a typical discretisation), issue 4 point 10; and the whole
+//! evaluation (target ≤ 10 µs at a typical discretisation); and the whole
 //! wheel–rail element of a wheelset model as the engine evaluates it.
 
 mod common;
@@ -107,8 +107,8 @@ fn bench_element(c: &mut Criterion) {
 /// table lookups at the lateral displacement, Hertz's shape, the quasi-static normal loads,
 /// creepages, Kalker linear with Shen–Hedrick–Elkins saturation, the forces on the wheelset)
 /// — value only, with its whole Jacobian block (43 outputs × 11 inputs), and with the rows of
-/// the generalised forces, which a model's Jacobian reads: issue 4's "one wheel–rail contact
-/// evaluation" is half of it.
+/// the generalised forces, which a model's Jacobian reads: the ≤ 200 ns target of "one
+/// wheel–rail contact evaluation" is for half of it.
 fn bench_contact_kernel(c: &mut Criterion) {
     use engine::contact::wheelset_contact::{input, output};
     use engine::expr::ExternalFn;

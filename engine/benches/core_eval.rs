@@ -1,5 +1,5 @@
 //! Evaluation cost of the assembled equations: right-hand side and Jacobian of the shipped
-//! vertical car (issue 2), and a whole 10 s BDF run of it.
+//! vertical car, and a whole 10 s BDF run of it.
 
 mod common;
 

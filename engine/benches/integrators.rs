@@ -1,8 +1,8 @@
-//! Wall time per simulated second of every integrator on the shipped vertical car (issue 6
-//! point 6): 10 s from the start state of `engine run` at the model's output rate, with the
-//! tolerance mapping of `engine compare` at tol = 1e-6 (rtol 1e-6, atol 1e-9; rk4 at its
-//! mapped fixed step). Divide the reported time per iteration by 10 for the time per
-//! simulated second. The observer does nothing, so only the integration is measured.
+//! Wall time per simulated second of every integrator on the shipped vertical car: 10 s from
+//! the start state of `engine run` at the model's output rate, with the tolerance mapping of
+//! `engine compare` at tol = 1e-6 (rtol 1e-6, atol 1e-9; rk4 at its mapped fixed step).
+//! Divide the reported time per iteration by 10 for the time per simulated second. The
+//! observer does nothing, so only the integration is measured.
 
 use std::hint::black_box;
 use std::path::Path;

@@ -1,5 +1,5 @@
 //! Cost of the linear stability analysis: one linearisation (static equilibrium + dense
-//! Jacobian from the tapes) and eigen-analysis of the seed's wheelset
+//! Jacobian from the tapes) and eigen-analysis of the single wheelset of Touati et al. 2018
 //! (`models/examples/wheelset.yaml`, 3 degrees of freedom), its compilation, and a full speed
 //! sweep 50:10:300 km/h with the critical-speed bisection of
 //! `models/examples/suspended_wheelset_conical.yaml` (one compilation per speed).

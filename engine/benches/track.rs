@@ -1,4 +1,4 @@
-//! Track synthesis and filtering speed (issue 5 point 9: 10 km at 0.25 m generated and
+//! Track synthesis and filtering speed (target: 10 km at 0.25 m generated and
 //! band-filtered in ≤ 50 ms), and the cost of one rail-input evaluation for the dynamics.
 
 use std::hint::black_box;

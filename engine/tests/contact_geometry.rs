@@ -443,12 +443,12 @@ fn cone_on_knife_edge_rails() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The seed paper's Table 2
+// Table 2 of Touati et al. 2018
 
 /// Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7), Table 2: equivalent conicity of S1002 on
-/// 54E1, rails 1:20, gauge 1435 mm (`reference/conicity.md` §7; the value at 2.0 mm is printed
-/// "0.009917 191" and read as 0.009917191). Amplitude [mm], tan γe.
-const SEED_TABLE_2: [(f64, f64); 31] = [
+/// 54E1, rails 1:20, gauge 1435 mm (`docs/sources.md` \[Touati 2018\]; the value at 2.0 mm is
+/// printed "0.009917 191" and read as 0.009917191). Amplitude [mm], tan γe.
+const TOUATI2018_TABLE_2: [(f64, f64); 31] = [
     (0.2, 0.008735159),
     (0.4, 0.009319714),
     (0.6, 0.00942403),
@@ -482,12 +482,12 @@ const SEED_TABLE_2: [(f64, f64); 31] = [
     (6.2, 0.173454302),
 ];
 
-fn seed_conicity(roll: bool) -> Vec<f64> {
+fn our_conicity(roll: bool) -> Vec<f64> {
     let mut setup = ContactSetup::s1002_on_54e1_1in20();
     setup.roll = roll;
     let g = ContactGeometry::new(&setup).unwrap();
     let t = ContactTable::compute(&g, &LateralGrid::new(-0.015, 0.015, 1e-4).unwrap()).unwrap();
-    let amps: Vec<f64> = SEED_TABLE_2.iter().map(|r| r.0 * 1e-3).collect();
+    let amps: Vec<f64> = TOUATI2018_TABLE_2.iter().map(|r| r.0 * 1e-3).collect();
     equivalent_conicity(
         &t.delta_r_function().unwrap(),
         &amps,
@@ -499,16 +499,16 @@ fn seed_conicity(roll: bool) -> Vec<f64> {
     .collect()
 }
 
-/// Our S1002/54E1 1:20 conicity beside the seed's Table 2 (printed for the validation report).
+/// Our S1002/54E1 1:20 conicity beside Table 2 of Touati et al. 2018 (printed for the validation report).
 /// Not a tuned match: the checks are the physics the table shows — tan γe ≈ 0.01 up to 5 mm
 /// (the flat S1002 tread where the inclined 54E1 crown touches it) within 10 %, and the rise
 /// past 0.1 by 6.2 mm once the flange root takes over.
 #[test]
-fn seed_table_2_s1002_on_54e1_1_in_20() {
-    let no_roll = seed_conicity(false);
-    let roll = seed_conicity(true);
-    println!("ŷ [mm]  seed Table 2  ours (no roll)  diff  ours (roll)  diff");
-    for (i, (a, s)) in SEED_TABLE_2.iter().enumerate() {
+fn touati2018_table_2_s1002_on_54e1_1_in_20() {
+    let no_roll = our_conicity(false);
+    let roll = our_conicity(true);
+    println!("ŷ [mm]  Touati et al. 2018 Table 2  ours (no roll)  diff  ours (roll)  diff");
+    for (i, (a, s)) in TOUATI2018_TABLE_2.iter().enumerate() {
         println!(
             "{a:4.1}  {s:.6}  {:.6}  {:+.6}  {:.6}  {:+.6}",
             no_roll[i],
@@ -517,7 +517,7 @@ fn seed_table_2_s1002_on_54e1_1_in_20() {
             roll[i] - s
         );
     }
-    for (i, (a, s)) in SEED_TABLE_2.iter().enumerate() {
+    for (i, (a, s)) in TOUATI2018_TABLE_2.iter().enumerate() {
         if (1.0..=5.0).contains(a) {
             assert!((no_roll[i] - s).abs() < 0.1 * s, "no roll at {a} mm");
             assert!((roll[i] - s).abs() < 0.1 * s, "roll at {a} mm");

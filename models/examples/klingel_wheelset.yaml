@@ -18,11 +18,11 @@ description: >
 
 parameters:
   V: 20             # m/s (72 km/h): Klingel's wavelength does not depend on the speed (see below)
-  r0: 0.445         # m, nominal rolling radius, seed Table 1 (Touati et al. 2018)
-  m_w: 2000         # kg, wheelset mass, seed Table 1
-  Iwx: 980          # kg m^2, roll inertia, seed Table 1
-  Iwy: 84           # kg m^2, spin inertia, seed Table 1
-  Iwz: 980          # kg m^2, yaw inertia, seed Table 1
+  r0: 0.445         # m, nominal rolling radius, Touati et al. 2018, Table 1
+  m_w: 2000         # kg, wheelset mass, Touati et al. 2018, Table 1
+  Iwx: 980          # kg m^2, roll inertia, Touati et al. 2018, Table 1
+  Iwy: 84           # kg m^2, spin inertia, Touati et al. 2018, Table 1
+  Iwz: 980          # kg m^2, yaw inertia, Touati et al. 2018, Table 1
   flange_back: 1.360  # m, EN 13715 (taping lines 1500 mm apart)
   gauge: 1.435        # m, nominal gauge (EN 13848-1)
   # Factor on Kalker's creep coefficients: Klingel's motion is the limit of infinite creep

@@ -20,12 +20,12 @@ description: >
   with the track by longitudinal and lateral springs at the axleboxes.
 
 parameters:
-  V: 160 / 3.6      # m/s, running speed (seed Table 1 speed)
-  r0: 0.445         # m, nominal rolling radius, seed Table 1 (Touati et al. 2018)
-  m_w: 2000         # kg, wheelset mass, seed Table 1
-  Iwx: 980          # kg m^2, roll inertia, seed Table 1
-  Iwy: 84           # kg m^2, spin inertia, seed Table 1
-  Iwz: 980          # kg m^2, yaw inertia, seed Table 1
+  V: 160 / 3.6      # m/s, running speed (Touati et al. 2018, Table 1 speed)
+  r0: 0.445         # m, nominal rolling radius, Touati et al. 2018, Table 1
+  m_w: 2000         # kg, wheelset mass, Touati et al. 2018, Table 1
+  Iwx: 980          # kg m^2, roll inertia, Touati et al. 2018, Table 1
+  Iwy: 84           # kg m^2, spin inertia, Touati et al. 2018, Table 1
+  Iwz: 980          # kg m^2, yaw inertia, Touati et al. 2018, Table 1
   flange_back: 1.360  # m, EN 13715 (taping lines 1500 mm apart)
   gauge: 1.435        # m, nominal gauge (EN 13848-1)
   d_ab: 1.0         # m, lateral half-distance of the axlebox springs (chosen)

@@ -1,4 +1,4 @@
-//! Exactness of the assembled equations (issue 2): the tape's Jacobian against central finite
+//! Exactness of the assembled equations: the tape's Jacobian against central finite
 //! differences for every shipped model, and the energy balance d(T + V)/dt = −P_absorbed of
 //! every element type at random states, without an integrator.
 

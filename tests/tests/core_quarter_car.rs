@@ -1,4 +1,4 @@
-//! Engine core on the shipped quarter car (issue 2): degrees of freedom, natural frequencies
+//! Engine core on the shipped quarter car: degrees of freedom, natural frequencies
 //! and logarithmic decrement against the analytic 2-DOF solution, energy conservation.
 //!
 //! The analytic values are computed here from the model's physical parameters (MBV1 data,
@@ -156,7 +156,7 @@ fn quarter_car_logarithmic_decrement_matches_damped_eigenvalue() {
 /// An undamped model without gravity (unforced) keeps its energy to 1e-6 over 100 periods of
 /// the body mode (about 700 of the wheel-hop mode) under BDF.
 ///
-/// Measured on this model (see the closing note of issue 2): BDF's own numerical dissipation
+/// Measured on this model: BDF's own numerical dissipation
 /// gives a drift of 5.0e-5 at rtol 1e-8, 8.8e-6 at 1e-9 and 6.9e-7 at 1e-10; the bound is
 /// asserted at 1e-10. The model's energy bookkeeping itself is checked exactly, without an
 /// integrator, by `energy_balance_is_exact_for_every_element_type`.

@@ -1,4 +1,4 @@
-//! Engine core on the shipped vertical-plane car (issue 2): it stays at its static
+//! Engine core on the shipped vertical-plane car: it stays at its static
 //! equilibrium on a perfect track, and its car-body bounce and pitch frequencies (with the
 //! bogie modes) match a hand calculation.
 //!

@@ -1,4 +1,4 @@
-//! The model front ends give the engine the same model (issue 8): every shipped model in YAML
+//! The model front ends give the engine the same model: every shipped model in YAML
 //! and in the DSL (`.vdl`) compiles to identical equations, DOF order and element table and
 //! gives bit-identical channels; `convert` round-trips; syntax errors report `file:line:col`
 //! with what was expected; arbitrary and mutated text never panics any front end.

@@ -1,4 +1,4 @@
-//! The bad-input catalogue (issue 2, point 7): every kind of bad model file ends with
+//! The bad-input catalogue: every kind of bad model file ends with
 //! `file:line:col: message` pointing at the offending line, and never panics.
 
 use engine_tests::compile_text;

@@ -1,4 +1,4 @@
-//! A model runs over a track record file and over a generated track (issue 5): the wheelset's
+//! A model runs over a track record file and over a generated track: the wheelset's
 //! prescribed vertical follows the record's mean level at the wheelset's position, and a sprung
 //! mass on it responds.
 

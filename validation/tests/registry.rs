@@ -48,7 +48,8 @@ fn ids_are_unique_dotted_and_every_case_has_a_title_and_source() {
     for family in [
         "en15302.annex_e.E",
         "en15302.annex_d.E",
-        "seed.table2",
+        "touati2018.table2",
+        "touati2018.section2.single_wheelset",
         "conicity.cone_knife_edge",
         "contact.hertz",
         "contact.fastsim.kalker1982",

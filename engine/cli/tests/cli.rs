@@ -170,7 +170,7 @@ fn numerical_failure_names_time_and_states_and_keeps_results() {
     assert!(summary.contains("failed"), "{summary}");
 }
 
-/// Issue 4 item 8: a case built to derail. The seed's single wheelset (shipped model), centred,
+/// A case built to derail. The single wheelset of Touati et al. 2018 (shipped model), centred,
 /// is pushed sideways by a force ramped up to 20 kN over 1 s — far above what its own
 /// 19.6 kN weight can hold — until the flanging wheel's Y/Q reaches Nadal's limit
 /// (flange angle of the profile, μ = 0.4). The run must stop there with a message naming
@@ -214,7 +214,7 @@ fn derailment_event_stops_a_wheelset_pushed_onto_its_flange() {
     );
 }
 
-/// The seed wheelset, centred, pushed sideways by a force ramp of 20 kN over 1 s: it climbs
+/// The shipped single wheelset, centred, pushed sideways by a force ramp of 20 kN over 1 s: it climbs
 /// onto its right flange and the derailment event stops the run near t = 0.29 s.
 fn derailing_wheelset() -> String {
     let shipped = model_text("models/examples/wheelset.yaml");
@@ -226,7 +226,7 @@ fn derailing_wheelset() -> String {
         .replacen("  ws.y: 0.005\n", "  ws.y: 0\n", 1)
 }
 
-/// Issue 6 point 4: a model event stops every integrator alike — the same event, at the same
+/// A model event stops every integrator alike — the same event, at the same
 /// time to within a step (events are checked at the end of each accepted step, so a method
 /// stops at most one of its steps after the crossing; the steps here are well below 1 ms).
 #[test]
@@ -265,13 +265,13 @@ fn derailment_event_stops_every_integrator_at_the_same_place() {
 
 #[test]
 fn normal_damping_with_track_following_contact_is_a_clear_error() {
-    // the seed wheelset (normal: track) with a damper on the approach: its loads come from the
+    // the shipped single wheelset (normal: track) with a damper on the approach: its loads come from the
     // vertical equilibrium, which that damper would break (it unloaded wheels before)
     let src = model_text("models/examples/wheelset.yaml");
     let line = src
         .lines()
         .position(|l| l.trim_start().starts_with("normal: track"))
-        .expect("the seed wheelset has a track-following contact");
+        .expect("the shipped single wheelset has a track-following contact");
     let mut lines: Vec<&str> = src.lines().collect();
     lines.insert(line + 1, "    normal_damping: 3e4");
     let (_dir, p) = write_model("damped.yaml", &lines.join("\n"));
@@ -310,7 +310,7 @@ fn elastic_contact_wheelset_without_suspension_finds_its_static_equilibrium() {
     assert!(said.contains("static equilibrium in"), "{said}");
 }
 
-/// Issue 7 point 2: the report of a run holds the modes table (the model linearised at its
+/// The report of a run holds the modes table (the model linearised at its
 /// static equilibrium on the ideal track), and `modes.csv` is written beside the results.
 #[test]
 fn run_report_has_the_linear_modes_of_the_corail() {

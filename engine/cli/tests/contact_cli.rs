@@ -158,7 +158,8 @@ fn conicity_from_profiles_uses_the_contact_search() {
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", text(&o.stderr));
-    // S1002 on 54E1 at 1:40 without roll: ≈ 0.195 at 3 mm (reference/conicity.md §7, computed)
+    // S1002 on 54E1 at 1:40 without roll: ≈ 0.195 at 3 mm (an independent no-roll computation,
+    // 0.295 / 0.235 / 0.195 / 0.178 at 1–4 mm; docs/sources.md [EN 15302])
     let csv = std::fs::read_to_string(out.join("conicity.csv")).unwrap();
     let v: f64 = csv
         .lines()

@@ -11,11 +11,11 @@
 //! channel belongs to beyond the names the configuration gives.
 //!
 //! Processing choices (documented once, here): PSDs of the configured channels are taken
-//! after a zero-phase Butterworth low-pass at `lowpass_hz` (10 Hz, as the seed paper §4 does;
-//! the seed does not name the filter type or order), by Welch with [`psd::WelchConfig`]'s
-//! defaults; peaks are local maxima above `peak_min_hz` (the seed ignores the lowest,
-//! curve-induced peak of its measurements). Comfort and safety use unfiltered channels and
-//! their own standards' filters.
+//! after a zero-phase Butterworth low-pass at `lowpass_hz` (10 Hz, as Touati et al. 2018 §4
+//! do; they do not name the filter type or order), by Welch with [`psd::WelchConfig`]'s
+//! defaults; peaks are local maxima above `peak_min_hz` (Touati et al. 2018 ignore the
+//! lowest, curve-induced peak of their measurements). Comfort and safety use unfiltered
+//! channels and their own standards' filters.
 
 pub mod comfort;
 pub mod modes;
@@ -98,7 +98,8 @@ pub struct PeakReference {
     /// What the row is called in the report ("wheelset lateral").
     pub label: String,
     pub channel: String,
-    /// Reference peak frequencies [Hz] by name ("seed model": 4.38, "seed measurement": 4.93).
+    /// Reference peak frequencies [Hz] by name ("model (Touati et al. 2018)": 4.38,
+    /// "measurement (Touati et al. 2018)": 4.93).
     pub values: BTreeMap<String, f64>,
     /// Where the reference values come from.
     #[serde(default)]
@@ -610,7 +611,7 @@ mod tests {
     }
 
     #[test]
-    fn analyze_finds_seed_like_peaks_and_comfort_of_a_synthetic_run() {
+    fn analyze_finds_corail_like_peaks_and_comfort_of_a_synthetic_run() {
         let dir = tempfile::tempdir().unwrap();
         let p = synthetic_results(dir.path());
         let ch = Channels::read(&p).unwrap();

@@ -245,7 +245,7 @@ pub struct Peak {
 ///
 /// A bin is a local maximum when it exceeds both neighbours; bins at the edges of the
 /// [f_min, f_max] window are not peaks (a spectrum falling from f_min has no peak there —
-/// this is how the lowest, curve-induced peak of the seed's measurements is ignored). The
+/// this is how the lowest, curve-induced peak of the measurements of Touati et al. 2018 is ignored). The
 /// frequency is refined by a parabola through ln S at the three bins (exact for a Gaussian
 /// lobe, a close model of the Hann main lobe).
 pub fn find_peaks(psd: &Psd, f_min: f64, f_max: f64, count: usize) -> Vec<Peak> {

@@ -5,8 +5,8 @@
 //! when those analyses ran), one `psd_<name>.svg` per figure and `report.md` into a directory;
 //! formats markdown tables, including the modes table of [`super::modes`].
 //!
-//! What it does not do: compute anything; the model summary, run statistics and the seed
-//! comparison belong to the caller's report, which can include this section.
+//! What it does not do: compute anything; the model summary, run statistics and the
+//! comparison with published values belong to the caller's report, which can include this section.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -72,7 +72,7 @@ pub struct ProfileOptions {
 }
 
 impl Default for ProfileOptions {
-    /// The seed paper's set-up: S1002 on 54E1, 1:20, gauge 1435 mm, flange backs 1360 mm,
+    /// The set-up of Touati et al. 2018: S1002 on 54E1, 1:20, gauge 1435 mm, flange backs 1360 mm,
     /// r0 = 0.445 m (Touati et al. 2018, Table 1 and §2).
     fn default() -> Self {
         Self {
@@ -355,7 +355,7 @@ pub fn run_contact_command(opts: &ContactOptions) -> Result<ContactReport, Error
     })
 }
 
-/// The plots of the seed's figures 5–7: contact points on the profiles, Δr and the contact
+/// Plots like figures 5–7 of Touati et al. 2018: contact points on the profiles, Δr and the contact
 /// angles over y.
 fn write_contact_plots(
     geometry: &ContactGeometry,
@@ -699,7 +699,8 @@ pub fn parse_inclination(s: &str) -> Result<f64, String> {
             "'{s}': the inclination must be a small positive ratio"
         ));
     }
-    // an inclination 1:n is a rotation by atan(1/n) (conicity.md §7: 1:20 → atan(0.05))
+    // an inclination 1:n is a rotation by atan(1/n) (1:20 → atan(0.05); EN 13674-1 rails,
+    // docs/sources.md)
     Ok((a / b).atan())
 }
 

@@ -6,8 +6,8 @@
 //! profiles. Δr is linear between its samples (the Annex E reference values follow that
 //! reading: see the validation report).
 //!
-//! Integration method (`reference/conicity.md` §2). The kinematic motion of a wheelset,
-//! y'' = −Δr(y)/(e·r0), has the first integral ψ² = (2/(e·r0))·(Φ(y₊) − Φ(y)) with
+//! Integration method (EN 15302 Annex B, `docs/sources.md` \[EN 15302\]). The kinematic
+//! motion of a wheelset, y'' = −Δr(y)/(e·r0), has the first integral ψ² = (2/(e·r0))·(Φ(y₊) − Φ(y)) with
 //! Φ = ∫Δr dy. An oscillation of amplitude ŷ runs between turning points y₋ < y₊ with
 //! y₊ − y₋ = 2ŷ and Φ(y₊) = Φ(y₋) (equal energy; for asymmetric Δr the centre shifts, and the
 //! oscillation surrounds the equilibrium where Δr changes sign). Its wavelength is
@@ -16,8 +16,8 @@
 //! I is integrated with y = y_c + ŷ·sin θ (which removes the square-root singularities at the
 //! turning points) by Gauss–Legendre quadrature on each piece between Δr samples.
 //!
-//! Regression method (Annex C, our reading — `reference/conicity.md` §3): Δr is fitted by a
-//! straight line over the oscillation range [y₋, y₊] (continuous least squares on the
+//! Regression method (EN 15302 Annex C, our reading — `docs/sources.md` \[EN 15302\]): Δr is
+//! fitted by a straight line over the oscillation range [y₋, y₊] (continuous least squares on the
 //! piecewise-linear Δr); tan γe = slope/2.
 //!
 //! Conventions: y > 0 toward the left rail, Δr = r_left − r_right (engine, `NOTATION.md`);
@@ -78,7 +78,8 @@ pub fn en15302_tolerance(tan_gamma_e: f64) -> f64 {
 }
 
 /// Klingel wavelength of a cone with conicity `tan_gamma_e`: λ = 2π·√(e·r0/(2·tan γe)), with
-/// `e` the distance between the contact points and `r0` the rolling radius (conicity.md §1).
+/// `e` the distance between the contact points and `r0` the rolling radius (EN 15302 Annex B;
+/// `docs/sources.md` \[Klingel 1883\]).
 pub fn klingel_wavelength(tan_gamma_e: f64, e: f64, r0: f64) -> f64 {
     2.0 * std::f64::consts::PI * (e * r0 / (2.0 * tan_gamma_e)).sqrt()
 }

@@ -76,7 +76,7 @@ pub struct ContactSetup {
 pub const DEFAULT_TWO_POINT_GAP: f64 = 5e-5;
 
 impl ContactSetup {
-    /// The seed's pair (Touati et al. 2018, Tables 1–2): S1002 wheels of rolling radius
+    /// The pair of Touati et al. 2018 (Tables 1–2): S1002 wheels of rolling radius
     /// 0.445 m with flange backs 1360 mm apart, on 54E1 rails inclined 1:20, gauge 1435 mm.
     pub fn s1002_on_54e1_1in20() -> Self {
         Self::symmetric(

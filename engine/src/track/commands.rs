@@ -304,7 +304,7 @@ mod tests {
     use super::*;
     use crate::track::spectra::GermanLevel;
 
-    /// Issue 5 point 7: reading, filtering and writing a record round-trips exactly.
+    /// Reading, filtering and writing a record round-trips exactly.
     #[test]
     fn reading_filtering_and_writing_a_record_round_trips_exactly() {
         let dir = tempfile::tempdir().unwrap();

@@ -181,7 +181,7 @@ impl BandPass {
 }
 
 /// A chord (versine) measuring system: rear arm `a` and front arm `b` \[m\] about the
-/// measuring point. The seed's 5 m–5 m chord is `a = b = 5`.
+/// measuring point. The 5 m–5 m chord of Touati et al. 2018 (§3.1) is `a = b = 5`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Chord {
     pub rear: f64,
@@ -530,7 +530,7 @@ mod tests {
 
     #[test]
     fn chord_5m_5m_transfer_function_is_0_at_5m_and_2_at_10m() {
-        // Reference §4 and the seed (§3.1): the symmetric 5 m + 5 m chord.
+        // The symmetric 5 m + 5 m chord (Touati et al. 2018, §3.1; docs/sources.md [EN 13848-2]).
         let c = Chord::parse("5:5").unwrap();
         assert!(c.response_at_wavelength(5.0).norm() < 1e-12);
         assert!((c.response_at_wavelength(10.0).norm() - 2.0).abs() < 1e-12);

@@ -366,7 +366,7 @@ mod tests {
         );
     }
 
-    /// Issue 5 point 7: the Welch PSD of generated tracks matches the target within ±1 dB in
+    /// The Welch PSD of generated tracks matches the target within ±1 dB in
     /// every third-octave band across the band of interest (mean over seeds).
     #[test]
     fn welch_psd_of_generated_tracks_matches_target_within_1_db_per_third_octave() {

@@ -4,16 +4,16 @@
 //!   started along each analytic mode shape; the frequency measured from the zero crossings of
 //!   a free-vibration run (BDF) against the undamped natural frequencies of the 2-DOF system
 //!   det(K − ω²M) = 0 (any vibration text, e.g. Meirovitch, *Fundamentals of Vibrations*,
-//!   §5.2), within 0.5 % (issue 2).
+//!   §5.2), within 0.5 %.
 //! - `core.quarter_car.log_decrement`: with damping, started in the car-body bounce mode; the
 //!   logarithmic decrement over three periods against δ = 2πσ/ω_d of that mode's analytic
-//!   eigenvalue λ = −σ + iω_d, within 1 % (issue 2).
+//!   eigenvalue λ = −σ + iω_d, within 1 %.
 //! - `core.vertical_car.modes`: `models/examples/vertical_car.yaml` without damping; the
 //!   eigenvalues of the engine's symbolic Jacobian at the static equilibrium against the
 //!   hand calculation, which MBV1's fore–aft symmetry splits into bounce (car body with both
 //!   frames in phase), pitch (car body with the frames in anti-phase) and frame pitch.
 //! - `core.quarter_car.energy`: undamped, without gravity, over 100 periods of the body
-//!   mode: the energy reported by the elements stays constant to 1e-6 (issue 2).
+//!   mode: the energy reported by the elements stays constant to 1e-6 (relative).
 //!
 //! Parameters: Manchester Benchmark Vehicle 1 (Iwnicki 1998, VSD 30(3–4):295–313), as in the
 //! model files (Table 1, docs/sources.md \[Iwnicki 1998\]). The analytic values are computed
@@ -376,7 +376,7 @@ pub fn cases() -> Vec<Case> {
         Case::new(
             "core.quarter_car.energy",
             "Quarter car: energy conservation of an undamped, unforced run",
-            "analytic: d(T + V)/dt = 0 without damping and forcing (issue 2)",
+            "analytic: d(T + V)/dt = 0 without damping and forcing; relative drift within 1e-6",
             quarter_car_energy,
         ),
     ]

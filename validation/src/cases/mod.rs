@@ -3,13 +3,13 @@
 //! | module | ids | what |
 //! |---|---|---|
 //! | [`en15302`] | `en15302.annex_e.*`, `en15302.annex_d.*` | EN 15302 Annex E cases, Annex D chain |
-//! | [`seed`] | `seed.*` | the seed paper's published results (Table 2; later its PSD peaks) |
+//! | [`touati2018`] | `touati2018.*` | Touati et al. 2018: its Table 2, section-2 single wheelset, section-4 PSD peaks |
 //! | [`conicity`] | `conicity.*` | analytic contact-geometry and conicity cases |
 //! | [`contact_mechanics`] | `contact.*` | Hertz, Kalker, FASTSIM, saturation |
 //! | [`track`] | `track.*` | spectra, synthesis, chord transfer function |
 //! | [`core`] | `core.*` | quarter car and vertical car against analytic solutions |
 //! | [`safety`] | `safety.*` | Nadal's limit |
-//! | [`wheelset`] | `wheelset.*` | Klingel, critical speed, the seed's single wheelset (to come) |
+//! | [`wheelset`] | `wheelset.*` | wheelset dynamics (to come) |
 //! | [`stability`] | `stability.*` | Klingel's kinematic wavelength, critical speed of a suspended wheelset |
 //! | [`dytsi`] | `dytsi.*` | DYTSI's RSGEO contact table (the Cooperrider model's) against physics |
 //!
@@ -21,8 +21,8 @@ pub mod core;
 pub mod dytsi;
 pub mod en15302;
 pub mod safety;
-pub mod seed;
 pub mod stability;
+pub mod touati2018;
 pub mod track;
 pub mod wheelset;
 
@@ -32,7 +32,7 @@ use crate::case::Case;
 pub fn all_cases() -> Vec<Case> {
     let mut v = Vec::new();
     v.extend(en15302::cases());
-    v.extend(seed::cases());
+    v.extend(touati2018::cases());
     v.extend(conicity::cases());
     v.extend(contact_mechanics::cases());
     v.extend(wheelset::cases());

@@ -1,4 +1,4 @@
-//! Linear stability of coned wheelsets (issue 4 item 9; issue 7 item 2).
+//! Linear stability of coned wheelsets: kinematic wavelength and linear critical speed.
 //!
 //! - `stability.klingel.modes`: `models/examples/klingel_wheelset.yaml` (cones λ = 0.05 on
 //!   54E1 1:20, creep coefficients ×1000, no suspension), linearised by `engine::stability`
@@ -21,7 +21,7 @@
 //!   against the Routh–Hurwitz stability boundary of the characteristic polynomial of the
 //!   wheelset's lateral and yaw equations written out by hand below (Wickens 2003 ch. 4;
 //!   Iwnicki 2006 ch. 8), solved for the speed by bisection — independent of the engine's
-//!   assembly, Jacobian and eigen-solver. Tolerance 2 % (issue 4). Inputs shared with the
+//!   assembly, Jacobian and eigen-solver. Tolerance 2 %. Inputs shared with the
 //!   engine: the contact geometry at y = 0 (table) and Kalker's creep coefficients at the
 //!   static load (`engine::contact`, validated by `contact.*`).
 
@@ -49,7 +49,7 @@ const SUSPENDED_MODEL: &str = "models/examples/suspended_wheelset_conical.yaml";
 /// radius [m], wheelset mass [kg], spin and yaw inertia [kg m²], axlebox half-distance [m],
 /// stiffness per axlebox longitudinal and lateral [N/m].
 const LAMBDA: f64 = 0.05;
-/// Issue 4: the kinematic wavelength within 1 %.
+/// The kinematic wavelength within 1 %.
 const KLINGEL_TOLERANCE: f64 = 0.01;
 const R0: f64 = 0.445;
 const M_W: f64 = 2000.0;

@@ -1,15 +1,15 @@
-//! The seed paper (Touati, Lamdouar & Bouyahyaoui 2018, IJMET 9(7)): its published results
-//! beside the engine's.
+//! Touati et al. 2018 (Touati, Lamdouar & Bouyahyaoui 2018, IJMET 9(7); `docs/sources.md`
+//! \[Touati 2018\]): its published results beside the engine's.
 //!
-//! - `seed.table2.no_roll`, `seed.table2.roll`: Table 2, the equivalent conicity of S1002 on
+//! - `touati2018.table2.no_roll`, `touati2018.table2.roll`: Table 2, the equivalent conicity of S1002 on
 //!   54E1 (1:20, gauge 1435 mm, flange backs 1360 mm, r0 = 0.445 m), from the engine's contact
 //!   table (−15…15 mm every 0.1 mm) by the integration method, without and with wheelset roll
 //!   (the paper does not say which it used). Tolerance: the EN 15302 Annex F acceptance
-//!   band ±min(0.05, 0.5·tan γe) around the seed's value — the standard's criterion for a
+//!   band ±min(0.05, 0.5·tan γe) around the paper's value — the standard's criterion for a
 //!   conicity calculation against a reference, applied here to the paper's values. The
 //!   differences and their explanation are in `validation/contact_geometry.md` §3.
 //!
-//! - `seed.section2.single_wheelset`: the seed's section-2 experiment (figures 19–20), the
+//! - `touati2018.section2.single_wheelset`: the paper's section-2 experiment (figures 19–20), the
 //!   wheelset of Table 1 on S1002/54E1 released from 5 mm on a perfect track. The paper gives
 //!   no numbers, only its two findings, which are checked: without creep forces
 //!   (`models/examples/wheelset_no_creep.yaml`) the motion is a sustained oscillation — nothing
@@ -21,11 +21,11 @@
 //!   (`models/examples/wheelset.yaml`) the run ends in a derailment event (wheel lift-off or
 //!   Y/Q above Nadal's limit).
 //!
-//! - `seed.corail.psd_peaks` (slow): `models/corail.yaml` run over its 1750 m at 114 km/h and
+//! - `touati2018.corail.psd_peaks` (slow): `models/corail.yaml` run over its 1750 m at 114 km/h and
 //!   post-processed by its own `analysis:` section; the strongest PSD peak of the wheelset
 //!   lateral, bogie lateral, bogie vertical and car-body vertical accelerations against the
-//!   seed's measurement (section 4: 4.93, 4.67, 4.78, 1.26 Hz), with the seed's model values
-//!   (4.38, 4.30, 4.30, 1.10 Hz) in the notes. Tolerance ±15 %: the seed's own model lies 6–13 %
+//!   paper's measurement (section 4: 4.93, 4.67, 4.78, 1.26 Hz), with the paper's model values
+//!   (4.38, 4.30, 4.30, 1.10 Hz) in the notes. Tolerance ±15 %: the paper's own model lies 6–13 %
 //!   from its measurement, and this model runs on substitute Y 32 data and a synthetic track
 //!   (see the model file), so closer agreement would be chance. A failure here is a finding
 //!   to report, not to tune away.
@@ -49,8 +49,8 @@ fn table2(roll: bool) -> Result<Outcome, Error> {
         .iter()
         .map(|a| a * 1e-3)
         .collect();
-    let seed = t.column_named("tan_gamma_e")?;
-    // Seed Table 1 and §2: S1002 on 54E1, rails 1:20, gauge 1435 mm, r0 = 0.445 m; flange-back
+    let paper = t.column_named("tan_gamma_e")?;
+    // Touati et al. 2018, Table 1 and §2: S1002 on 54E1, rails 1:20, gauge 1435 mm, r0 = 0.445 m; flange-back
     // spacing 1360 mm (EN 13715 / the wheelset standard).
     let mut setup = ContactSetup::s1002_on_54e1_1in20();
     setup.roll = roll;
@@ -59,7 +59,7 @@ fn table2(roll: bool) -> Result<Outcome, Error> {
     let ours = equivalent_conicity(&table.delta_r_function()?, &amps, ConicityMethod::Harmonic)?;
     let checks = amps
         .iter()
-        .zip(&seed)
+        .zip(&paper)
         .zip(&ours)
         .map(|((a, s), p)| {
             Check::new(
@@ -101,7 +101,10 @@ fn table2(roll: bool) -> Result<Outcome, Error> {
         .with_note(spread))
 }
 
-const SEED_PSD_SOURCE: &str = "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7):944–956, \
+/// The name of the measured value among a PSD reference's `values` (models/corail.yaml).
+const MEASUREMENT: &str = "measurement (Touati et al. 2018)";
+
+const PSD_SOURCE: &str = "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7):944–956, \
      section 4 (figures 28–32): PSD peaks of the measured and simulated accelerations";
 
 fn corail_psd_peaks() -> Result<Outcome, Error> {
@@ -132,9 +135,9 @@ fn corail_psd_peaks() -> Result<Outcome, Error> {
     for r in &pp.results.references {
         let value = r.model_hz.unwrap_or(f64::NAN);
         for (name, v) in &r.values {
-            if name == "seed measurement" {
+            if name == MEASUREMENT {
                 checks.push(Check::new(
-                    format!("{} PSD peak vs seed measurement", r.label),
+                    format!("{} PSD peak vs measurement (Touati et al. 2018)", r.label),
                     value,
                     *v,
                     Tolerance::Relative(0.15),
@@ -161,7 +164,7 @@ fn corail_psd_peaks() -> Result<Outcome, Error> {
     Ok(out)
 }
 
-const SEED_SECTION2_SOURCE: &str = "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7):944–956, \
+const SECTION2_SOURCE: &str = "Touati, Lamdouar & Bouyahyaoui (2018), IJMET 9(7):944–956, \
      section 2 (figures 19–20): released from 5 mm, the wheelset moves sinusoidally without \
      creep forces and may derail with them";
 
@@ -271,7 +274,7 @@ fn single_wheelset() -> Result<Outcome, Error> {
             "m",
         )
         .with_note(format!(
-            "with the seed's Iyy = 84 kg m² the first trough is {:.5} mm: the free yaw \
+            "with the paper's Iyy = 84 kg m² the first trough is {:.5} mm: the free yaw \
              drifts by the gyroscopic moment −Iyy Ω φ̇ ({:.2} mrad at the trough)",
             trough * 1e3,
             yaw_at_trough * 1e3
@@ -306,7 +309,7 @@ fn single_wheelset() -> Result<Outcome, Error> {
         .with_note(note),
     );
     Ok(Outcome::from(checks).with_note(
-        "the seed gives its figures without numbers; the amplitudes and periods are the \
+        "the paper gives its figures without numbers; the amplitudes and periods are the \
          engine's own (the no-creep peaks alternate 5.000 and −4.989 mm: the gyroscopic yaw \
          drift, see the check without spin inertia)",
     ))
@@ -315,26 +318,26 @@ fn single_wheelset() -> Result<Outcome, Error> {
 pub fn cases() -> Vec<Case> {
     vec![
         Case::new(
-            "seed.corail.psd_peaks",
-            "Seed section 4: PSD peaks of the Corail's accelerations at 114 km/h",
-            SEED_PSD_SOURCE,
+            "touati2018.corail.psd_peaks",
+            "Touati et al. 2018, section 4: PSD peaks of the Corail's accelerations at 114 km/h",
+            PSD_SOURCE,
             corail_psd_peaks,
         ),
         Case::new(
-            "seed.section2.single_wheelset",
-            "Seed section 2: the single wheelset released from 5 mm, without and with creep forces",
-            SEED_SECTION2_SOURCE,
+            "touati2018.section2.single_wheelset",
+            "Touati et al. 2018, section 2: the single wheelset released from 5 mm, without and with creep forces",
+            SECTION2_SOURCE,
             single_wheelset,
         ),
         Case::new(
-            "seed.table2.no_roll",
-            "Seed Table 2: S1002 on 54E1 1:20, equivalent conicity, no wheelset roll",
+            "touati2018.table2.no_roll",
+            "Touati et al. 2018, Table 2: S1002 on 54E1 1:20, equivalent conicity, no wheelset roll",
             SOURCE,
             || table2(false),
         ),
         Case::new(
-            "seed.table2.roll",
-            "Seed Table 2: S1002 on 54E1 1:20, equivalent conicity, with wheelset roll",
+            "touati2018.table2.roll",
+            "Touati et al. 2018, Table 2: S1002 on 54E1 1:20, equivalent conicity, with wheelset roll",
             SOURCE,
             || table2(true),
         ),

@@ -7,13 +7,13 @@
 //!   (`validation/data/track/spectrum_band_sd.csv`; docs/sources.md \[ORE B176\],
 //!   \[Hamid & Yang 1981\], \[TB/T 3352-2014\]), within the tables' rounding.
 //! - `track.spectra.band_sd`: tracks generated from the German high-level spectrum (4000 m,
-//!   0.25 m, seeds 1–4): the mean band SD matches √∫S within 5 % (issue 5), for harmonics
+//!   0.25 m, seeds 1–4): the mean band SD matches √∫S within 5 %, for harmonics
 //!   limited to D1 (3–25 m) and for a 1–120 m track band-passed to D1 (reference ∫S·G²).
 //! - `track.spectra.welch_third_octave`: the Welch PSD of generated tracks (mean of seeds 1–4)
-//!   within ±1 dB of the target in every third-octave band of 3–70 m (issue 5).
+//!   within ±1 dB of the target in every third-octave band of 3–70 m.
 //! - `track.chord.5m_5m`: the chord transfer function H = 1 − [b e^{−i2πa/λ} + a e^{i2πb/λ}]/(a+b)
 //!   (versine derivation, docs/sources.md \[EN 13848-2\]): zero at 5 m and 2.5 m, gain 2 at 10 m
-//!   for the seed's symmetric 5 m + 5 m chord, and the computed gain/phase table
+//!   for the symmetric 5 m + 5 m chord of Touati et al. 2018 §3.1, and the computed gain/phase table
 //!   (`validation/data/track/chord_transfer.csv`).
 
 use engine::diag::Error;
@@ -281,8 +281,9 @@ fn chord() -> Result<Outcome, Error> {
             ));
         }
     }
-    Ok(Outcome::from(checks)
-        .with_note("the 5 m + 5 m chord is the seed's EM120 measuring system (seed §3.1)"))
+    Ok(Outcome::from(checks).with_note(
+        "the 5 m + 5 m chord is the EM120 measuring system of Touati et al. 2018 (§3.1)",
+    ))
 }
 
 pub fn cases() -> Vec<Case> {
@@ -297,20 +298,20 @@ pub fn cases() -> Vec<Case> {
         Case::new(
             "track.spectra.band_sd",
             "Generated tracks: band σ against √∫S within 5 %",
-            "analytic: σ² = ∫S dn over the band (one-sided PSD); issue 5 criterion",
+            "analytic: σ² = ∫S dn over the band (one-sided PSD); mean σ of four tracks within 5 % of √∫S",
             band_sd,
         ),
         Case::new(
             "track.spectra.welch_third_octave",
             "Generated tracks: Welch PSD within ±1 dB per third octave, 3–70 m",
-            "Welch (1967) PSD against the target spectrum; issue 5 criterion",
+            "Welch (1967) PSD against the target spectrum; mean level of four tracks within ±1 dB in every third-octave band",
             welch_third_octave,
         ),
         Case::new(
             "track.chord.5m_5m",
             "Chord measurement transfer function: zeros, gain 2, gain/phase table",
             "versine transfer function, docs/sources.md [EN 13848-2] \
-             (validation/data/track/chord_transfer.csv); seed §3.1",
+             (validation/data/track/chord_transfer.csv); the chord of Touati et al. 2018 §3.1",
             chord,
         ),
     ]

@@ -1,9 +1,10 @@
-//! Wheelset and bogie dynamics on wheel–rail contact (issue 4). Empty until the wheel–rail
-//! contact element exists; the cases planned here, each with its source:
+//! Wheelset and bogie dynamics on wheel–rail contact. Empty for now; where the related cases
+//! are:
 //!
 //! - Klingel and the linear critical speed are `stability.*` (validation/src/cases/stability.rs).
-//! - `wheelset.seed_experiment`: the seed's single wheelset (Table 1, section 2): 5 mm initial
-//!   lateral displacement with and without creep forces (figures 19–20).
+//! - The single wheelset of Touati et al. 2018 (Table 1, section 2; 5 mm initial lateral
+//!   displacement with and without creep forces, figures 19–20) is
+//!   `touati2018.section2.single_wheelset` (validation/src/cases/touati2018.rs).
 
 use crate::case::Case;
 
