@@ -47,15 +47,10 @@ impl SourceFile {
         })
     }
 
-    /// Read a file; a missing file is an input error naming the path.
+    /// Read a file; a missing file is an input error naming the path, text that is not
+    /// UTF-8 one naming the line and column of the first bad byte ([`read_text`]).
     pub fn read(path: &Path) -> Result<Arc<Self>, Error> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            Error::Input(Box::new(Diagnostic::new(
-                Location::file(path),
-                format!("cannot read file: {e}"),
-            )))
-        })?;
-        Ok(Self::new(path, text))
+        Ok(Self::new(path, read_text(path)?))
     }
 
     /// One-based line and column (in characters) of a byte offset.
@@ -80,6 +75,30 @@ impl SourceFile {
             .nth(col.saturating_sub(1))
             .map_or(self.text.len(), |(i, _)| start + i)
     }
+}
+
+/// Read a text file. A file that cannot be read is an input error naming the path; bytes that
+/// are not UTF-8 are one at the line and column of the first bad byte (columns count the
+/// characters before it).
+pub fn read_text(path: &Path) -> Result<String, Error> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let good = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        // the valid prefix is UTF-8 by construction
+        let prefix = std::str::from_utf8(&bytes[..good]).unwrap_or_default();
+        let line_start = prefix.rfind('\n').map_or(0, |i| i + 1);
+        let line = prefix.matches('\n').count() + 1;
+        let col = prefix[line_start..].chars().count() + 1;
+        Error::input(
+            Location::line_col(path, line, col),
+            format!(
+                "the file is not UTF-8 text (byte 0x{:02x} at offset {good}); save it as UTF-8",
+                bytes[good]
+            ),
+        )
+    })
 }
 
 /// The largest character boundary of `text` at or below `offset` (clamped to its length).
@@ -305,6 +324,21 @@ mod tests {
         let r = d.render();
         assert!(r.contains("2 | mass: -3"), "{r}");
         assert!(r.contains("^^"), "{r}");
+    }
+
+    #[test]
+    fn text_that_is_not_utf8_is_located_at_its_first_bad_byte() {
+        let dir = std::env::temp_dir().join(format!("diag-utf8-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("m.yaml");
+        std::fs::write(&p, b"name: x\nk: 2 \xc3\x97 1\xe9 # latin-1\n").unwrap();
+        let e = read_text(&p).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("m.yaml:2:9: the file is not UTF-8 text (byte 0xe9"), "{msg}");
+        assert_eq!(e.exit_code(), 2);
+        std::fs::write(&p, "name: é\n").unwrap();
+        assert_eq!(read_text(&p).unwrap(), "name: é\n");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     /// Every span over text with multi-byte characters (a byte-order mark, `×`, `µ`, `é`),

@@ -91,8 +91,7 @@ fn parse_number(s: &str, pow10: i32) -> Option<f64> {
 impl Table {
     /// Read a table from a file. `min_columns` rows with fewer columns are errors.
     pub fn read(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
+        let text = crate::diag::read_text(path)?;
         Self::parse(path, &text)
     }
 
@@ -106,8 +105,7 @@ impl Table {
     /// a value written with [`crate::output::push_f64_scaled`] by the inverse power reads back
     /// bit for bit.
     pub fn read_scaled(path: &Path, pow10: impl Fn(&str) -> i32) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
+        let text = crate::diag::read_text(path)?;
         Self::parse_scaled(path, &text, pow10)
     }
 

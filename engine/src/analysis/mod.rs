@@ -221,8 +221,7 @@ impl AnalysisConfig {
 
     /// Read a configuration from a JSON or YAML file (by extension; YAML otherwise).
     pub fn read(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
+        let text = crate::diag::read_text(path)?;
         let is_json = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("json"));

@@ -76,8 +76,7 @@ pub struct RsgeoTable {
 impl RsgeoTable {
     /// Read a table file.
     pub fn read(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
+        let text = crate::diag::read_text(path)?;
         Self::parse(path, &text)
     }
 

@@ -126,8 +126,7 @@ pub fn read_points(
     kind: ProfileKind,
     opt: &ReadOptions,
 ) -> Result<ProfilePoints, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
+    let text = crate::diag::read_text(path)?;
     let format = match opt.format {
         ProfileFormat::Auto => format_of(path),
         f => f,

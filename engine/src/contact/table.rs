@@ -409,8 +409,7 @@ impl ContactTable {
     /// contact_rail_right_mm, r_left_mm, r_right_mm` on a uniform y grid). Missing optional
     /// columns become NaN (numbers) or false (flags).
     pub fn read_csv(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
+        let text = crate::diag::read_text(path)?;
         Self::parse_csv(path, &text)
     }
 

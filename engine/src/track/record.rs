@@ -176,8 +176,7 @@ impl TrackRecord {
 
     /// Read a record file; errors name the file and line.
     pub fn read(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
+        let text = crate::diag::read_text(path)?;
         Self::parse(path, &text)
     }
 
