@@ -1,4 +1,5 @@
-//! `engine contact` and `engine conicity`: parse arguments (mm and human units) into the
+//! `engine contact` and `engine conicity`: parse arguments (lengths with an optional unit,
+//! `1435mm`, `1.435m`, `0.445 m`; a bare number in the flag's documented unit) into the
 //! library's options (SI) and print its report. All the work is in
 //! `engine::contact::command`.
 
@@ -71,44 +72,161 @@ pub struct ProfileArgs {
     /// Rail inclination toward the track centre: 1:20, 1:30, 1:40, none, or an angle like 0.05rad.
     #[arg(long, default_value = "1:20")]
     inclination: String,
-    /// Track gauge [mm], measured --gauge-depth below the top of the rails.
-    #[arg(long, default_value_t = 1435.0)]
-    gauge: f64,
-    /// Depth below the rail top at which the gauge is measured [mm].
-    #[arg(long, default_value_t = 14.0)]
-    gauge_depth: f64,
+    /// Track gauge, measured --gauge-depth below the top of the rails: a length with a unit
+    /// (1435mm, 1.435m), a bare number is in mm.
+    #[arg(long, default_value = "1435mm", value_name = "LENGTH", num_args = 1..=2)]
+    gauge: Vec<String>,
+    /// Depth below the rail top at which the gauge is measured: a length with a unit (14mm),
+    /// a bare number is in mm.
+    #[arg(long, default_value = "14mm", value_name = "LENGTH", num_args = 1..=2)]
+    gauge_depth: Vec<String>,
     /// The rail files are already placed in the centred wheel's profile frame (as EN 15302
     /// Annex D gives its rail); --gauge and --inclination are then not used.
     #[arg(long)]
     rail_in_wheel_frame: bool,
-    /// Distance between the flange backs [mm].
-    #[arg(long, default_value_t = 1360.0)]
-    flange_back: f64,
-    /// Nominal rolling radius at the taping line of both wheels [m].
-    #[arg(long, default_value_t = 0.445)]
-    radius: f64,
-    /// Nominal rolling radius of the left wheel [m] (overrides --radius).
-    #[arg(long)]
-    radius_left: Option<f64>,
-    /// Nominal rolling radius of the right wheel [m] (overrides --radius).
-    #[arg(long)]
-    radius_right: Option<f64>,
+    /// Distance between the flange backs: a length with a unit (1360mm, 1.36m), a bare number
+    /// is in mm.
+    #[arg(long, default_value = "1360mm", value_name = "LENGTH", num_args = 1..=2)]
+    flange_back: Vec<String>,
+    /// Nominal rolling radius at the taping line of both wheels: a length with a unit (445mm,
+    /// 0.445m), a bare number is in m.
+    #[arg(long, default_value = "0.445m", value_name = "LENGTH", num_args = 1..=2)]
+    radius: Vec<String>,
+    /// Nominal rolling radius of the left wheel (overrides --radius): a length with a unit, a
+    /// bare number is in m.
+    #[arg(long, value_name = "LENGTH", num_args = 1..=2)]
+    radius_left: Option<Vec<String>>,
+    /// Nominal rolling radius of the right wheel (overrides --radius): a length with a unit, a
+    /// bare number is in m.
+    #[arg(long, value_name = "LENGTH", num_args = 1..=2)]
+    radius_right: Option<Vec<String>>,
     /// Keep the wheelset level and lower each wheel on its own (no roll).
     #[arg(long)]
     no_roll: bool,
-    /// Yaw angle of the wheelset [mrad].
-    #[arg(long, default_value_t = 0.0)]
-    yaw: f64,
-    /// Smoothing half-width for profiles read from files [mm].
-    #[arg(long, default_value_t = 1.0)]
-    smoothing: f64,
-    /// Lateral displacements of the wheelset, start:step:end [mm] (y > 0 toward the left rail).
+    /// Yaw angle of the wheelset: an angle with a unit (2mrad, 0.002rad, 0.1deg), a bare
+    /// number is in mrad.
+    #[arg(long, default_value = "0mrad", value_name = "ANGLE", num_args = 1..=2, allow_negative_numbers = true)]
+    yaw: Vec<String>,
+    /// Smoothing half-width for profiles read from files: a length with a unit (1mm), a bare
+    /// number is in mm.
+    #[arg(long, default_value = "1mm", value_name = "LENGTH", num_args = 1..=2)]
+    smoothing: Vec<String>,
+    /// Lateral displacements of the wheelset, start:step:end (y > 0 toward the left rail), in
+    /// mm; a unit at the end applies to the whole range (-0.015:0.0001:0.015m), a unit on one
+    /// value to that value.
     #[arg(long, default_value = "-15:0.1:15", allow_hyphen_values = true)]
     y_range: String,
 }
 
 fn arg_error(msg: impl Into<String>) -> Error {
     Error::input(Location::None, msg)
+}
+
+/// A unit and its size in the SI unit as a fraction `num / den` (`1435mm` is 1435 / 1000 m,
+/// the same double as `1.435`).
+type Unit = (&'static str, f64, f64);
+/// Length units accepted on the command line, in metres.
+const LENGTH_UNITS: [Unit; 4] = [
+    ("mm", 1.0, 1e3),
+    ("cm", 1.0, 1e2),
+    ("m", 1.0, 1.0),
+    ("um", 1.0, 1e6),
+];
+/// Angle units accepted on the command line, in radians.
+const ANGLE_UNITS: [Unit; 4] = [
+    ("mrad", 1.0, 1e3),
+    ("urad", 1.0, 1e6),
+    ("rad", 1.0, 1.0),
+    ("deg", std::f64::consts::PI, 180.0),
+];
+
+/// The accepted unit names, for error messages ("mm, cm, m or um").
+fn unit_list(units: &[Unit]) -> String {
+    let names: Vec<&str> = units.iter().map(|u| u.0).collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => names.join(""),
+    }
+}
+
+/// Split `text` into its number and its unit suffix (possibly empty), both trimmed.
+fn split_unit(text: &str) -> (&str, &str) {
+    let t = text.trim();
+    let at = t
+        .char_indices()
+        .rev()
+        .take_while(|(_, c)| c.is_alphabetic() || *c == 'µ')
+        .last()
+        .map_or(t.len(), |(i, _)| i);
+    (t[..at].trim(), t[at..].trim())
+}
+
+/// A quantity given as `1435`, `1435mm`, `1.435 m` or in two words (`--gauge 1435 mm`), in
+/// the SI unit of `units`; a bare number is in `bare` (one of `units`).
+fn parse_quantity(flag: &str, words: &[String], units: &[Unit], bare: &str) -> Result<f64, Error> {
+    let text = words.join(" ");
+    let (number, unit) = split_unit(&text);
+    let unit = if unit.is_empty() { bare } else { unit };
+    let unit = if unit.contains('µ') {
+        unit.replace('µ', "u")
+    } else {
+        unit.to_string()
+    };
+    let scale = units
+        .iter()
+        .find(|u| u.0 == unit)
+        .map(|u| (u.1, u.2))
+        .ok_or_else(|| {
+            arg_error(format!(
+                "--{flag} '{text}': unknown unit '{unit}'; accepted units: {} (a bare number is \
+                 in {bare})",
+                unit_list(units)
+            ))
+        })?;
+    number
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .map(|v| v * scale.0 / scale.1)
+        .ok_or_else(|| {
+            arg_error(format!(
+                "--{flag} '{text}': '{number}' is not a number (e.g. 1435mm, 0.445m; a bare \
+                 number is in {bare})"
+            ))
+        })
+}
+
+/// A length flag [m]; a bare number is in `bare`.
+fn length(flag: &str, words: &[String], bare: &str) -> Result<f64, Error> {
+    parse_quantity(flag, words, &LENGTH_UNITS, bare)
+}
+
+/// A range or list of lengths (`-15:0.1:15`, `1,2,3`, `1:0.1:7.5mm`, `0.001:0.0001:0.0075m`)
+/// rewritten in mm for the library's range parser: a unit at the end of the text applies to
+/// every value without its own, a bare text is in mm.
+fn lengths_in_mm(flag: &str, text: &str) -> Result<String, Error> {
+    let last = text.rsplit([':', ',']).next().unwrap_or("");
+    let (_, trailing) = split_unit(last);
+    let default = if trailing.is_empty() { "mm" } else { trailing };
+    let mut out = String::new();
+    let mut rest = text;
+    loop {
+        let end = rest.find([':', ',']).unwrap_or(rest.len());
+        let part = &rest[..end];
+        let m = parse_quantity(flag, &[part.to_string()], &LENGTH_UNITS, default)?;
+        let (number, unit) = split_unit(part);
+        if unit == "mm" || (unit.is_empty() && default == "mm") {
+            out.push_str(number); // already in mm: the text as given
+        } else {
+            out.push_str(&format!("{}", m * 1e3));
+        }
+        if end == rest.len() {
+            break;
+        }
+        out.push_str(&rest[end..end + 1]);
+        rest = &rest[end + 1..];
+    }
+    Ok(out)
 }
 
 impl ProfileArgs {
@@ -135,22 +253,35 @@ impl ProfileArgs {
             mirror_wheel: self.mirror_wheel,
             mirror_rail: self.mirror_rail,
             inclination,
-            gauge: (!self.rail_in_wheel_frame).then_some(self.gauge * 1e-3),
-            gauge_depth: self.gauge_depth * 1e-3,
-            flange_back: self.flange_back * 1e-3,
+            gauge: if self.rail_in_wheel_frame {
+                None
+            } else {
+                Some(length("gauge", &self.gauge, "mm")?)
+            },
+            gauge_depth: length("gauge-depth", &self.gauge_depth, "mm")?,
+            flange_back: length("flange-back", &self.flange_back, "mm")?,
             radius: [
-                self.radius_left.unwrap_or(self.radius),
-                self.radius_right.unwrap_or(self.radius),
+                length(
+                    "radius-left",
+                    self.radius_left.as_ref().unwrap_or(&self.radius),
+                    "m",
+                )?,
+                length(
+                    "radius-right",
+                    self.radius_right.as_ref().unwrap_or(&self.radius),
+                    "m",
+                )?,
             ],
             roll: !self.no_roll,
-            yaw: self.yaw * 1e-3,
-            smoothing: self.smoothing * 1e-3,
+            yaw: parse_quantity("yaw", &self.yaw, &ANGLE_UNITS, "mrad")?,
+            smoothing: length("smoothing", &self.smoothing, "mm")?,
         })
     }
 
     /// (min, max, step) [m] of --y-range.
     fn y_range(&self) -> Result<(f64, f64, f64), Error> {
-        let parts: Vec<&str> = self.y_range.split(':').collect();
+        let in_mm = lengths_in_mm("y-range", &self.y_range)?;
+        let parts: Vec<&str> = in_mm.split(':').collect();
         let bad = || {
             arg_error(format!(
                 "--y-range '{}': expected start:step:end in mm, e.g. -15:0.1:15",
@@ -210,7 +341,8 @@ pub struct ConicityArgs {
     delta_r_convention: ConventionArg,
     #[command(flatten)]
     profiles: ProfileArgs,
-    /// Amplitudes, start:step:end or a comma list [mm].
+    /// Amplitudes, start:step:end or a comma list, in mm; a unit at the end applies to all
+    /// (1:0.1:7.5mm, 0.001,0.003m), a unit on one value to that value.
     #[arg(long, default_value = "1:0.1:7.5")]
     amplitudes: String,
     /// Conicity method.
@@ -257,7 +389,7 @@ pub fn run_conicity(a: &ConicityArgs) -> Result<(), Error> {
             y_step,
         }
     };
-    let amplitudes = parse_range(&a.amplitudes)
+    let amplitudes = parse_range(&lengths_in_mm("amplitudes", &a.amplitudes)?)
         .map_err(|m| arg_error(format!("--amplitudes {m}")))?
         .into_iter()
         .map(|v| v * 1e-3)

@@ -261,3 +261,110 @@ fn profiles_that_never_touch_and_bad_arguments() {
     assert!(text(&o.stderr).contains("metres"), "{}", text(&o.stderr));
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// Lengths take an explicit unit; a bare number keeps the flag's documented unit (m for the
+/// radii, mm for the other lengths), so `--radius 445mm` and `--radius 0.445` are one set-up.
+#[test]
+fn lengths_with_units_give_the_same_table_as_bare_numbers() {
+    let table = |name: &str, extra: &[&str]| {
+        let out = out_dir(name);
+        let mut args = vec!["contact", "--no-plots", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = engine(&args);
+        assert!(o.status.success(), "{extra:?}: {}", text(&o.stderr));
+        let csv = std::fs::read_to_string(out.join("contact_table.csv")).unwrap();
+        let _ = std::fs::remove_dir_all(&out);
+        csv
+    };
+    let bare = table("units-bare", &["--radius", "0.445"]);
+    assert_eq!(table("units-mm", &["--radius", "445mm"]), bare);
+    assert_eq!(
+        table(
+            "units-words",
+            &[
+                "--radius",
+                "0.445",
+                "m",
+                "--gauge",
+                "1.435m",
+                "--flange-back",
+                "1360 mm",
+                "--gauge-depth",
+                "14",
+                "--y-range",
+                "-0.015:0.0001:0.015m",
+            ]
+        ),
+        bare
+    );
+    assert_ne!(table("units-other", &["--radius", "460mm"]), bare);
+}
+
+/// A length with a unit the command does not know is an input error (exit code 2) that lists
+/// the accepted units and the unit of a bare number.
+#[test]
+fn unknown_length_unit_lists_the_accepted_units() {
+    let out = out_dir("bad-unit");
+    for args in [
+        ["--gauge", "1435", "furlongs"],
+        ["--gauge", "1435furlongs", "--no-roll"],
+    ] {
+        let mut all = vec!["contact", "--no-plots", "--out", out.to_str().unwrap()];
+        all.extend_from_slice(&args);
+        let o = engine(&all);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = text(&o.stderr);
+        assert!(err.contains("--gauge") && err.contains("furlongs"), "{err}");
+        assert!(err.contains("mm, cm, m or um"), "{err}");
+        assert!(err.contains("bare number is in mm"), "{err}");
+    }
+    let o = engine(&[
+        "conicity",
+        "--no-plots",
+        "--out",
+        out.to_str().unwrap(),
+        "--amplitudes",
+        "1:0.5:3yd",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("mm, cm, m or um"),
+        "{}",
+        text(&o.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Every length and angle flag of `engine contact` and `engine conicity` says in its help
+/// which unit a bare number takes.
+#[test]
+fn help_states_the_unit_of_every_quantity() {
+    for cmd in ["contact", "conicity"] {
+        let o = engine(&[cmd, "--help"]);
+        assert!(o.status.success());
+        let help = text(&o.stdout);
+        for flag in [
+            "--gauge ",
+            "--gauge-depth",
+            "--flange-back",
+            "--radius ",
+            "--radius-left",
+            "--radius-right",
+            "--smoothing",
+            "--y-range",
+        ] {
+            let at = help
+                .find(flag)
+                .unwrap_or_else(|| panic!("{cmd}: no {flag}"));
+            let next = help[at + 2..]
+                .find("\n      --")
+                .map_or(help.len(), |i| at + 2 + i);
+            let text = &help[at..next];
+            assert!(
+                text.contains("in mm") || text.contains("is in m"),
+                "{cmd} {flag}: {text}"
+            );
+        }
+        assert!(help.contains("is in mrad"), "{cmd}: --yaw");
+    }
+}

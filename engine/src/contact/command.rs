@@ -1,7 +1,8 @@
 //! The work behind `engine contact` and `engine conicity`: build a wheelset/track set-up from
 //! profile names or files, compute the contact table or the conicity curve, write CSV files and
-//! SVG plots, and return a report the CLI prints. The CLI only parses arguments (in mm and
-//! human units) into these options (SI) and prints the report.
+//! SVG plots, and return a report the CLI prints. The CLI only parses arguments (lengths and
+//! angles with a unit, or bare numbers in each flag's documented unit) into these options (SI)
+//! and prints the report.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
