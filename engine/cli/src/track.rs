@@ -49,7 +49,7 @@ struct GenerateArgs {
     /// Distance of the first sample [m]
     #[arg(long, default_value_t = 0.0)]
     start: f64,
-    /// Output record (CSV, mm)
+    /// Output record (CSV: distance_m in m, irregularity columns in mm)
     #[arg(long)]
     out: PathBuf,
     /// SVG plot of the channels against distance
@@ -62,7 +62,7 @@ struct GenerateArgs {
 
 #[derive(Args, Debug)]
 struct StatsArgs {
-    /// Track record (CSV)
+    /// Track record (CSV: distance_m in m, irregularity columns in mm)
     file: PathBuf,
     /// Filter to a band first: D1, D2, D3 or min:max [m]; several bands separated by commas
     /// (e.g. D1,D2,D3) give one report each, and the plots use the first
@@ -87,12 +87,12 @@ struct StatsArgs {
 
 #[derive(Args, Debug)]
 struct FilterArgs {
-    /// Track record (CSV)
+    /// Track record (CSV: distance_m in m, irregularity columns in mm)
     file: PathBuf,
     /// D1, D2, D3 or min:max [m]
     #[arg(long)]
     band: String,
-    /// Output record (CSV, mm)
+    /// Output record (CSV: distance_m in m, irregularity columns in mm)
     #[arg(long)]
     out: PathBuf,
     /// SVG plot of the filtered channels
@@ -102,7 +102,7 @@ struct FilterArgs {
 
 #[derive(Args, Debug)]
 struct ChordArgs {
-    /// Track record (CSV)
+    /// Track record (CSV: distance_m in m, irregularity columns in mm)
     file: PathBuf,
     /// Chord arms rear:front [m] about the measuring point
     #[arg(long, default_value = "5:5")]
@@ -116,7 +116,7 @@ struct ChordArgs {
     /// Smallest chord gain |H| accepted inside the band when inverting
     #[arg(long, default_value_t = 0.3)]
     min_gain: f64,
-    /// Output record (CSV, mm)
+    /// Output record (CSV: distance_m in m, irregularity columns in mm)
     #[arg(long)]
     out: PathBuf,
     /// SVG plot of the output channels
