@@ -218,12 +218,12 @@ fn lengths_in_mm(flag: &str, text: &str) -> Result<String, Error> {
         if unit == "mm" || (unit.is_empty() && default == "mm") {
             out.push_str(number); // already in mm: the text as given
         } else {
-            out.push_str(&format!("{}", m * 1e3));
+            out.push_str(&(m * 1e3).to_string());
         }
         if end == rest.len() {
             break;
         }
-        out.push_str(&rest[end..end + 1]);
+        out.push_str(&rest[end..=end]);
         rest = &rest[end + 1..];
     }
     Ok(out)
