@@ -87,3 +87,35 @@ fn bad_input_catalogue_reports_file_line_and_column() {
         println!("{what}: {msg}");
     }
 }
+
+/// A profile name that is neither built in nor a file is reported at its value, with the
+/// built-in names and the closest one, not as a file that cannot be read.
+#[test]
+fn an_unknown_profile_name_lists_the_built_in_ones() {
+    let model = include_str!("../../models/examples/suspended_wheelset_s1002.yaml");
+    let (line, col) = model
+        .lines()
+        .enumerate()
+        .find_map(|(i, l)| {
+            l.find("wheel: S1002")
+                .map(|c| (i + 1, c + "wheel: ".len() + 1))
+        })
+        .expect("the shipped model names its wheel");
+    for (bad, hint) in [("S1003", "did you mean 'S1002'?"), ("UIC60", "")] {
+        let text = model.replace("wheel: S1002", &format!("wheel: {bad}"));
+        let e = compile_text(&text).expect_err("an unknown profile");
+        let msg = e.to_string();
+        assert_eq!(e.exit_code(), 2, "{msg}");
+        assert!(
+            msg.starts_with(&format!(
+                "model.yaml:{line}:{col}: '{bad}' is neither a built-in wheel profile nor a file"
+            )),
+            "{msg}"
+        );
+        assert!(
+            msg.contains("built-in wheel profiles: S1002, cone(λ)"),
+            "{msg}"
+        );
+        assert!(msg.contains(hint), "{msg}");
+    }
+}

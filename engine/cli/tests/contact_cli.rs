@@ -368,3 +368,31 @@ fn help_states_the_unit_of_every_quantity() {
         assert!(help.contains("is in mrad"), "{cmd}: --yaw");
     }
 }
+
+/// A rail or wheel name that is neither built in nor a file lists the built-in profiles.
+#[test]
+fn an_unknown_profile_name_lists_the_built_in_ones() {
+    let out = out_dir("unknown_profile");
+    let o = engine(&["contact", "--rail", "UIC60", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("'UIC60' is neither a built-in rail profile nor a file")
+            && e.contains("built-in rail profiles: 54E1, 60E1, knife_edge(ρ)"),
+        "{e}"
+    );
+    let o = engine(&[
+        "contact",
+        "--wheel",
+        "S1003",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("built-in wheel profiles: S1002, cone(λ)"),
+        "{}",
+        text(&o.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

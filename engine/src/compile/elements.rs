@@ -6,7 +6,10 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::contact::command::{ProfileOptions, ProfileSource, parse_inclination};
+use crate::contact::command::{
+    BUILTIN_RAILS, BUILTIN_WHEELS, ProfileOptions, ProfileSource, parse_inclination,
+    unknown_profile,
+};
 use crate::contact::creep_force::{ContactMechanics, CreepLaw, PolachParams};
 use crate::contact::dytsi::{RsgeoTable, is_rsgeo_path};
 use crate::contact::element::{NormalContact, TableColumns, WheelRail};
@@ -370,7 +373,19 @@ impl Ctx<'_> {
                 };
                 Ok(match ProfileSource::parse(&p.value) {
                     ProfileSource::File(f) => {
-                        ProfileSource::File(self.data_path(&f.to_string_lossy()))
+                        let path = self.data_path(&f.to_string_lossy());
+                        if let Some(mut m) = unknown_profile(&p.value, &path, what) {
+                            let builtins = if what == "wheel" {
+                                BUILTIN_WHEELS
+                            } else {
+                                BUILTIN_RAILS
+                            };
+                            if let Some(c) = super::flatten::closest(&p.value, builtins) {
+                                m.push_str(&format!("; did you mean '{c}'?"));
+                            }
+                            return Err(Error::input(p.loc.clone(), m));
+                        }
+                        ProfileSource::File(path)
                     }
                     named @ ProfileSource::Named(_) => named,
                 })

@@ -42,6 +42,31 @@ impl ProfileSource {
     }
 }
 
+/// The built-in wheel profiles, as a model file or the command line names them.
+pub const BUILTIN_WHEELS: &[&str] = &["S1002", "cone(λ)"];
+/// The built-in rail profiles.
+pub const BUILTIN_RAILS: &[&str] = &["54E1", "60E1", "knife_edge(ρ)"];
+
+/// The message for a profile that is neither built in nor an existing file, or `None` if
+/// `path` exists (a file that cannot be read is then reported by its reader). `given` is the
+/// text as written, `what` "wheel" or "rail".
+pub fn unknown_profile(given: &str, path: &Path, what: &str) -> Option<String> {
+    if path.exists() {
+        return None;
+    }
+    let builtins = if what == "wheel" {
+        BUILTIN_WHEELS
+    } else {
+        BUILTIN_RAILS
+    };
+    Some(format!(
+        "'{given}' is neither a built-in {what} profile nor a file ({} not found); built-in {what} \
+         profiles: {}",
+        path.display(),
+        builtins.join(", ")
+    ))
+}
+
 /// Everything that defines the profile pair and the track, in SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProfileOptions {
@@ -129,6 +154,9 @@ impl ProfileOptions {
                 format!("'{n}' is a rail profile; built-in wheel profiles: S1002"),
             )),
             ProfileSource::File(p) => {
+                if let Some(m) = unknown_profile(&p.to_string_lossy(), p, "wheel") {
+                    return Err(Error::input(Location::None, m));
+                }
                 let mut o = ReadOptions::wheel(self.wheel_format);
                 o.mirror = self.mirror_wheel;
                 o.fit.window = self.smoothing;
@@ -150,6 +178,9 @@ impl ProfileOptions {
                 format!("'{n}' is a wheel profile; built-in rail profiles: 54E1, 60E1"),
             )),
             ProfileSource::File(p) => {
+                if let Some(m) = unknown_profile(&p.to_string_lossy(), p, "rail") {
+                    return Err(Error::input(Location::None, m));
+                }
                 let mut o = ReadOptions::rail(self.rail_format);
                 o.mirror = self.mirror_rail;
                 o.fit.window = self.smoothing;
