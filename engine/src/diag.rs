@@ -334,7 +334,10 @@ mod tests {
         std::fs::write(&p, b"name: x\nk: 2 \xc3\x97 1\xe9 # latin-1\n").unwrap();
         let e = read_text(&p).unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("m.yaml:2:9: the file is not UTF-8 text (byte 0xe9"), "{msg}");
+        assert!(
+            msg.contains("m.yaml:2:9: the file is not UTF-8 text (byte 0xe9"),
+            "{msg}"
+        );
         assert_eq!(e.exit_code(), 2);
         std::fs::write(&p, "name: é\n").unwrap();
         assert_eq!(read_text(&p).unwrap(), "name: é\n");
