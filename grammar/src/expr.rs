@@ -111,6 +111,10 @@ pub fn parse_expression(text: &str) -> Result<Expr, ParseError> {
                     format!("expected {}, found {found}", names.join(" or "))
                 }
             }
+            // pest's own guard against deep recursion (brackets nested thousands deep)
+            pest::error::ErrorVariant::CustomError { message } if message.contains("limit") => {
+                format!("expression nested deeper than the parser allows ({message})")
+            }
             pest::error::ErrorVariant::CustomError { message } => message.clone(),
         };
         ParseError { offset, message }
@@ -128,14 +132,38 @@ fn span_of(p: &Pair<'_, Rule>) -> (usize, usize) {
     (s.start(), s.end())
 }
 
+/// The deepest expression tree accepted: far beyond any force law, and shallow enough that
+/// the recursive passes over the tree (lowering, printing, dropping) stay within the stack.
+pub const MAX_DEPTH: usize = 500;
+
+fn too_deep(span: (usize, usize)) -> ParseError {
+    ParseError {
+        offset: span.0,
+        message: format!("expression nested deeper than {MAX_DEPTH} levels"),
+    }
+}
+
+/// A node whose children are `depth` deep, refused beyond [`MAX_DEPTH`].
+fn node(kind: ExprKind, span: (usize, usize), depth: usize) -> Result<(Expr, usize), ParseError> {
+    if depth + 1 > MAX_DEPTH {
+        return Err(too_deep(span));
+    }
+    Ok((Expr { kind, span }, depth + 1))
+}
+
 fn build(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
+    build_node(pair).map(|(e, _)| e)
+}
+
+/// The tree of `pair` and its depth.
+fn build_node(pair: Pair<'_, Rule>) -> Result<(Expr, usize), ParseError> {
     let span = span_of(&pair);
     match pair.as_rule() {
         Rule::comparison => {
             let mut inner = pair.into_inner();
-            let lhs = build(inner.next().expect("comparison has a lhs"))?;
+            let (lhs, dl) = build_node(inner.next().expect("comparison has a lhs"))?;
             match inner.next() {
-                None => Ok(lhs),
+                None => Ok((lhs, dl)),
                 Some(op) => {
                     let op = match op.as_str() {
                         "<" => CompareOp::Lt,
@@ -145,19 +173,20 @@ fn build(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
                         "==" => CompareOp::Eq,
                         _ => CompareOp::Ne,
                     };
-                    let rhs = build(inner.next().expect("comparison has a rhs"))?;
-                    Ok(Expr {
-                        kind: ExprKind::Compare(op, Box::new(lhs), Box::new(rhs)),
+                    let (rhs, dr) = build_node(inner.next().expect("comparison has a rhs"))?;
+                    node(
+                        ExprKind::Compare(op, Box::new(lhs), Box::new(rhs)),
                         span,
-                    })
+                        dl.max(dr),
+                    )
                 }
             }
         }
         Rule::sum | Rule::product => {
             let mut inner = pair.into_inner();
-            let mut acc = build(inner.next().expect("operand"))?;
+            let (mut acc, mut depth) = build_node(inner.next().expect("operand"))?;
             while let Some(op) = inner.next() {
-                let rhs = build(inner.next().expect("operand after operator"))?;
+                let (rhs, dr) = build_node(inner.next().expect("operand after operator"))?;
                 let op = match op.as_str() {
                     "+" => BinaryOp::Add,
                     "-" => BinaryOp::Sub,
@@ -165,12 +194,13 @@ fn build(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
                     _ => BinaryOp::Div,
                 };
                 let s = (acc.span.0, rhs.span.1);
-                acc = Expr {
-                    kind: ExprKind::Binary(op, Box::new(acc), Box::new(rhs)),
-                    span: s,
-                };
+                (acc, depth) = node(
+                    ExprKind::Binary(op, Box::new(acc), Box::new(rhs)),
+                    s,
+                    depth.max(dr),
+                )?;
             }
-            Ok(acc)
+            Ok((acc, depth))
         }
         Rule::unary => {
             let mut negs = 0usize;
@@ -179,27 +209,30 @@ fn build(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
                 if p.as_rule() == Rule::neg {
                     negs += 1;
                 } else {
-                    operand = Some(build(p)?);
+                    operand = Some(build_node(p)?);
                 }
             }
-            let mut e = operand.expect("unary has an operand");
-            for _ in 0..negs {
-                e = Expr {
-                    kind: ExprKind::Neg(Box::new(e)),
-                    span,
-                };
+            let (e, depth) = operand.expect("unary has an operand");
+            // negation is exact, so --x is x: an even run of signs is none, an odd one is one
+            if negs % 2 == 0 {
+                Ok((e, depth))
+            } else {
+                node(ExprKind::Neg(Box::new(e)), span, depth)
             }
-            Ok(e)
         }
         Rule::power => {
             let mut inner = pair.into_inner();
-            let base = build(inner.next().expect("power has a base"))?;
+            let (base, db) = build_node(inner.next().expect("power has a base"))?;
             match inner.next() {
-                None => Ok(base),
-                Some(exp) => Ok(Expr {
-                    kind: ExprKind::Binary(BinaryOp::Pow, Box::new(base), Box::new(build(exp)?)),
-                    span,
-                }),
+                None => Ok((base, db)),
+                Some(exp) => {
+                    let (exp, de) = build_node(exp)?;
+                    node(
+                        ExprKind::Binary(BinaryOp::Pow, Box::new(base), Box::new(exp)),
+                        span,
+                        db.max(de),
+                    )
+                }
             }
         }
         Rule::number => {
@@ -207,23 +240,20 @@ fn build(pair: Pair<'_, Rule>) -> Result<Expr, ParseError> {
                 offset: span.0,
                 message: format!("'{}' is not a valid number", pair.as_str()),
             })?;
-            Ok(Expr {
-                kind: ExprKind::Number(v),
-                span,
-            })
+            node(ExprKind::Number(v), span, 0)
         }
-        Rule::identifier => Ok(Expr {
-            kind: ExprKind::Identifier(pair.as_str().to_string()),
-            span,
-        }),
+        Rule::identifier => node(ExprKind::Identifier(pair.as_str().to_string()), span, 0),
         Rule::call => {
             let mut inner = pair.into_inner();
             let name = inner.next().expect("call has a name").as_str().to_string();
-            let args = inner.map(build).collect::<Result<Vec<_>, _>>()?;
-            Ok(Expr {
-                kind: ExprKind::Call(name, args),
-                span,
-            })
+            let mut args = Vec::new();
+            let mut depth = 0;
+            for a in inner {
+                let (e, d) = build_node(a)?;
+                depth = depth.max(d);
+                args.push(e);
+            }
+            node(ExprKind::Call(name, args), span, depth)
         }
         r => unreachable!("rule {r:?} is not an expression node"),
     }
@@ -331,5 +361,37 @@ mod tests {
         assert!(e.message.contains("end of text"), "{}", e.message);
         assert!(parse_expression("   ").is_err());
         assert!(parse_expression("1 +* 2").is_err());
+    }
+
+    /// Input of any depth is an error, never a stack overflow: long sign runs collapse
+    /// exactly, long chains and deep nesting are refused with a position.
+    #[test]
+    fn deep_expressions_are_refused_or_collapsed_without_overflow() {
+        let n = 100_000;
+        let minus = format!("{}2", "-".repeat(n));
+        assert_eq!(eval(&parse_expression(&minus).unwrap()), 2.0);
+        let minus = format!("{}2", "-".repeat(n + 1));
+        assert_eq!(eval(&parse_expression(&minus).unwrap()), -2.0);
+        for text in [
+            vec!["1"; n].join(" + "),
+            vec!["2"; n].join(" ^ "),
+            format!("{}1{}", "(".repeat(n), ")".repeat(n)),
+            format!("{}1{}", "sin(".repeat(n), ")".repeat(n)),
+            format!("{}1{}", "-(".repeat(n), ")".repeat(n)),
+        ] {
+            let e = parse_expression(&text).unwrap_err();
+            assert!(
+                e.message.contains("deeper") || e.message.contains("limit"),
+                "{}: {}",
+                &text[..20],
+                e.message
+            );
+        }
+        // a long but legitimate sum is fine
+        let sum = vec!["1"; MAX_DEPTH - 10].join(" + ");
+        assert_eq!(
+            eval(&parse_expression(&sum).unwrap()),
+            (MAX_DEPTH - 10) as f64
+        );
     }
 }

@@ -216,7 +216,7 @@ impl Scopes {
         let ast = grammar::parse_expression(&src.text).map_err(|e| {
             Error::input(
                 src.sub_location(e.offset, e.offset + 1),
-                format!("in expression '{}': {}", src.text, e.message),
+                format!("in expression '{}': {}", excerpt(&src.text, 60), e.message),
             )
         })?;
         let mut failure: Option<Error> = None;
@@ -263,6 +263,16 @@ fn is_identifier(s: &str) -> bool {
     c.next()
         .is_some_and(|f| f.is_ascii_alphabetic() || f == '_')
         && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+}
+
+/// `text` as quoted in a message: whole if short, else its first `max` characters and an
+/// ellipsis (the location already points into the file).
+fn excerpt(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        text.to_string()
+    } else {
+        format!("{}…", text.chars().take(max).collect::<String>())
+    }
 }
 
 #[cfg(test)]
