@@ -214,7 +214,7 @@ fn build_node(pair: Pair<'_, Rule>) -> Result<(Expr, usize), ParseError> {
             }
             let (e, depth) = operand.expect("unary has an operand");
             // negation is exact, so --x is x: an even run of signs is none, an odd one is one
-            if negs % 2 == 0 {
+            if negs.is_multiple_of(2) {
                 Ok((e, depth))
             } else {
                 node(ExprKind::Neg(Box::new(e)), span, depth)

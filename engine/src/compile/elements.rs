@@ -381,7 +381,7 @@ impl Ctx<'_> {
                                 BUILTIN_RAILS
                             };
                             if let Some(c) = super::flatten::closest(&p.value, builtins) {
-                                m.push_str(&format!("; did you mean '{c}'?"));
+                                m = format!("{m}; did you mean '{c}'?");
                             }
                             return Err(Error::input(p.loc.clone(), m));
                         }

@@ -47,11 +47,13 @@ pub const BUILTIN_WHEELS: &[&str] = &["S1002", "cone(λ)"];
 /// The built-in rail profiles.
 pub const BUILTIN_RAILS: &[&str] = &["54E1", "60E1", "knife_edge(ρ)"];
 
-/// The message for a profile that is neither built in nor an existing file, or `None` if
-/// `path` exists (a file that cannot be read is then reported by its reader). `given` is the
-/// text as written, `what` "wheel" or "rail".
+/// The message for a profile written as a bare name (no directory, no extension) that is
+/// neither built in nor an existing file; `None` otherwise (a missing or unreadable file is
+/// then reported by its reader). `given` is the text as written, `what` "wheel" or "rail".
 pub fn unknown_profile(given: &str, path: &Path, what: &str) -> Option<String> {
-    if path.exists() {
+    // a text with a directory or an extension is meant as a path: its reader says it is missing
+    let looks_like_a_name = !given.contains(['/', '\\', '.']);
+    if path.exists() || !looks_like_a_name {
         return None;
     }
     let builtins = if what == "wheel" {

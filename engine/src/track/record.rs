@@ -361,19 +361,27 @@ fn check_grid(d: &[f64]) -> Result<(), (usize, String)> {
     if let Some(k) = d.iter().position(|v| !v.is_finite()) {
         return Err((k, format!("distance {} is not a finite number", d[k])));
     }
-    let dx = d[1] - d[0];
+    // order first, so that two swapped rows are reported as such and not as a gap before them
     for k in 1..d.len() {
-        let step = d[k] - d[k - 1];
-        if step <= 0.0 {
+        if d[k] <= d[k - 1] {
             return Err((
                 k,
                 format!(
-                    "distance must increase strictly: {} follows {}",
+                    "distance must increase strictly: {} follows {}{}",
                     d[k],
-                    d[k - 1]
+                    d[k - 1],
+                    if k + 1 < d.len() && d[k + 1] > d[k - 1] {
+                        " (are these two rows swapped?)"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }
+    }
+    let dx = d[1] - d[0];
+    for k in 1..d.len() {
+        let step = d[k] - d[k - 1];
         if (step - dx).abs() > STEP_TOL * dx {
             let what = if step > dx {
                 "gap in the record"
@@ -458,7 +466,7 @@ mod tests {
 
     #[test]
     fn bad_records_are_errors_with_line_numbers() {
-        let cases: [(&str, &str); 9] = [
+        let cases: [(&str, &str); 10] = [
             (
                 "distance_m,level_mm\n0,1\n",
                 "rec.csv:1:1: unknown column 'level_mm'",
@@ -479,6 +487,10 @@ mod tests {
             (
                 "distance_m,gauge_mm\n0,1\n1,2\n2,3\n7,3\n",
                 "rec.csv:5:1: gap in the record: distance steps from 2 to 7",
+            ),
+            (
+                "distance_m,gauge_mm\n0,1\n1,2\n3,3\n2,3\n4,3\n",
+                "rec.csv:5:1: distance must increase strictly: 2 follows 3 (are these two rows swapped?)",
             ),
             (
                 "distance_m,gauge_mm\n0,1\n1,\n",
