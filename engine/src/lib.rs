@@ -18,6 +18,7 @@ pub mod mechanics;
 pub mod model;
 pub mod ode;
 pub mod output;
+pub mod pipeline;
 pub mod postprocess;
 pub mod simulate;
 pub mod spec;

@@ -7,10 +7,11 @@
 //! nothing is allocated after it is created.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use solvers::{Method, SparsityPattern};
 
-use crate::expr::{Graph, NodeId, Tape, TapeBuffer};
+use crate::expr::{Graph, NodeId, TableId, Tape, TapeBuffer};
 use crate::mechanics::elements::{Emitted, ForceElement};
 use crate::mechanics::{BodyId, DofId, InternalState};
 use crate::spec::{Coord, StartKind};
@@ -61,9 +62,11 @@ impl Dof {
 }
 
 /// A force element with what it emitted.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct ElementEntry {
-    pub element: Box<dyn ForceElement>,
+    /// Shared, so that a model can be copied with other track inputs
+    /// ([`Model::on_ideal_track`]).
+    pub element: Arc<dyn ForceElement>,
     pub emitted: Emitted,
 }
 
@@ -115,7 +118,7 @@ pub struct Settings {
 }
 
 /// The compiled, immutable model.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Model {
     pub name: String,
     pub path: PathBuf,
@@ -149,11 +152,45 @@ pub struct Model {
     pub initial: Vec<(usize, f64)>,
     /// Post-processing after `engine run` (the model's `analysis:` section).
     pub analysis: Option<crate::analysis::AnalysisConfig>,
+    /// The rail tables of the model's `track:` section (none on a perfect track).
+    pub track_tables: Vec<TableId>,
 }
 
 impl Model {
     pub fn ndof(&self) -> usize {
         self.dofs.len()
+    }
+
+    /// Whether the model runs on a track with irregularities (a `track:` section).
+    pub fn has_track(&self) -> bool {
+        !self.track_tables.is_empty()
+    }
+
+    /// This model on the ideal tangent track: a copy whose rail tables evaluate to zero, with
+    /// the same graph, sparsity pattern and tapes otherwise. Linearising it gives the modes
+    /// of the vehicle without compiling the model again (the rails enter only as tables of
+    /// the distance run, which depend on time alone). `None` when the model has no track.
+    pub fn on_ideal_track(&self) -> Option<Model> {
+        if !self.has_track() {
+            return None;
+        }
+        let mut m = self.clone();
+        for &id in &self.track_tables {
+            let old = Arc::clone(self.graph.table(id));
+            let ideal = crate::mechanics::track_input::ideal_rail(old.name());
+            m.graph.replace_table(id, Arc::clone(&ideal));
+            for tape in [
+                &mut m.rhs_tape,
+                &mut m.jac_tape,
+                &mut m.channel_tape,
+                &mut m.energy_tape,
+                &mut m.event_tape,
+                &mut m.guess_tape,
+            ] {
+                tape.replace_table(&old, &ideal);
+            }
+        }
+        Some(m)
     }
 
     pub fn nstates(&self) -> usize {

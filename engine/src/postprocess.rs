@@ -141,21 +141,50 @@ pub fn run_preamble(model: &Model, end: RunEnd<'_>) -> String {
 /// The file of a results directory holding the run's sections of `report.md`.
 pub const RUN_REPORT: &str = "report_run.md";
 
-/// Apply the model's analysis to the run written in `out_dir` (completed, or stopped early
-/// with its results kept); `None` when the model has no `analysis:` section. `extra_markdown`
-/// goes into the report after the run statistics (`engine run` puts the linear modes there).
-pub fn post_process(
-    model: &Model,
-    end: RunEnd<'_>,
-    out_dir: &Path,
-    extra_markdown: Option<&str>,
-) -> Result<Option<PostProcessed>, Error> {
-    let Some(cfg) = effective_config(model) else {
+/// A run's results analysed, before the report is written.
+#[derive(Debug)]
+pub struct Analysed {
+    pub config: AnalysisConfig,
+    pub channels: Channels,
+    pub results: AnalysisResults,
+    /// Wall time of reading and analysing [s].
+    pub wall_time_s: f64,
+}
+
+/// Read the `channels.csv` written in `out_dir` and apply the model's analysis to it;
+/// `None` when the model has no `analysis:` section.
+pub fn analyse(model: &Model, out_dir: &Path) -> Result<Option<Analysed>, Error> {
+    let Some(config) = effective_config(model) else {
         return Ok(None);
     };
     let t0 = Instant::now();
     let channels = Channels::read(&out_dir.join("channels.csv"))?;
-    let results = analyze(&channels, &cfg)?;
+    let results = analyze(&channels, &config)?;
+    Ok(Some(Analysed {
+        config,
+        channels,
+        results,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+    }))
+}
+
+/// Write an analysis next to the run's results in `out_dir`: `analysis.json`,
+/// [`RUN_REPORT`], the tables and figures and `report.md`. `extra_markdown` goes into the
+/// report after the run statistics (`engine run` puts the linear modes there).
+pub fn write_report(
+    model: &Model,
+    end: RunEnd<'_>,
+    out_dir: &Path,
+    analysed: Analysed,
+    extra_markdown: Option<&str>,
+) -> Result<PostProcessed, Error> {
+    let t0 = Instant::now();
+    let Analysed {
+        config: cfg,
+        channels,
+        results,
+        wall_time_s,
+    } = analysed;
     // the configuration beside the results, so that `engine analyze DIR` repeats the analysis
     let json = serde_json::to_string_pretty(&cfg).expect("the configuration serialises");
     let cfg_path = out_dir.join("analysis.json");
@@ -169,10 +198,24 @@ pub fn post_process(
     files.extend(report::write_outputs(
         out_dir, &channels, &results, &cfg, &preamble,
     )?);
-    Ok(Some(PostProcessed {
+    Ok(PostProcessed {
         results,
         files,
         report_path: out_dir.join("report.md"),
-        wall_time_s: t0.elapsed().as_secs_f64(),
-    }))
+        wall_time_s: wall_time_s + t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// Apply the model's analysis to the run written in `out_dir` (completed, or stopped early
+/// with its results kept) and write the report ([`analyse`], then [`write_report`]); `None`
+/// when the model has no `analysis:` section.
+pub fn post_process(
+    model: &Model,
+    end: RunEnd<'_>,
+    out_dir: &Path,
+    extra_markdown: Option<&str>,
+) -> Result<Option<PostProcessed>, Error> {
+    analyse(model, out_dir)?
+        .map(|a| write_report(model, end, out_dir, a, extra_markdown))
+        .transpose()
 }

@@ -345,12 +345,23 @@ impl ChannelWriter {
 
 /// Run a model and write `channels.csv` and `summary.json` into `opts.out_dir`.
 pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, Error> {
+    let (y0, equilibrium) = start_state(model)?;
+    run_from(model, opts, &y0, equilibrium)
+}
+
+/// As [`run`], from a start state already found by [`start_state`] (its equilibrium, if
+/// any, goes into the summary).
+pub fn run_from(
+    model: &Model,
+    opts: &RunOptions,
+    y0: &[f64],
+    equilibrium: Option<Equilibrium>,
+) -> Result<RunReport, Error> {
     let st = &model.settings;
     let duration = opts.duration.unwrap_or(st.duration);
     let method = opts.method.unwrap_or(st.method);
     let rtol = opts.rtol.unwrap_or(st.rtol);
     let atol = opts.atol.unwrap_or(st.atol);
-    let (y0, equilibrium) = start_state(model)?;
 
     let dt = 1.0 / st.output_rate;
     let nout = (duration / dt + 1e-9).floor() as usize + 1;
@@ -390,28 +401,20 @@ pub fn run(model: &Model, opts: &RunOptions) -> Result<RunReport, Error> {
     let mut io_error: Option<std::io::Error> = None;
     let mut samples = 0;
     let mut last_t = 0.0;
-    let result = solvers::integrate(
-        &mut ode,
-        method,
-        0.0,
-        &y0,
-        &times,
-        &settings,
-        &mut |t, y| {
-            model.eval_channels(&mut chan_data, t, y, &mut values);
-            if let Err(e) = writer.row(t, &values) {
-                io_error = Some(e);
-                return Control::Stop("cannot write channels".into());
-            }
-            samples += 1;
-            last_t = t;
-            if let Some(b) = &bar {
-                b.set_position((t * 1000.0).round() as u64);
-                b.set_message(format!("{t:.2} s"));
-            }
-            Control::Continue
-        },
-    );
+    let result = solvers::integrate(&mut ode, method, 0.0, y0, &times, &settings, &mut |t, y| {
+        model.eval_channels(&mut chan_data, t, y, &mut values);
+        if let Err(e) = writer.row(t, &values) {
+            io_error = Some(e);
+            return Control::Stop("cannot write channels".into());
+        }
+        samples += 1;
+        last_t = t;
+        if let Some(b) = &bar {
+            b.set_position((t * 1000.0).round() as u64);
+            b.set_message(format!("{t:.2} s"));
+        }
+        Control::Continue
+    });
     if let Some(b) = &bar {
         b.finish_and_clear();
     }

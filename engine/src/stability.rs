@@ -27,6 +27,8 @@
 //! (Meirovitch, *Fundamentals of Vibrations*, §7; Wickens, *Fundamentals of Rail Vehicle
 //! Dynamics*, ch. 4 for the railway use).
 
+use std::fmt::Write as _;
+
 use faer::Mat;
 
 use crate::analysis::modes::{
@@ -96,9 +98,70 @@ pub fn linearise(model: &Model) -> Result<Linearisation, Error> {
     })
 }
 
+/// The linear modes of a model at its running speed, on the ideal tangent track.
+#[derive(Debug, Clone)]
+pub struct LinearModes {
+    pub lin: Linearisation,
+    pub modes: Vec<Mode>,
+    /// Whether the model's track irregularities were left out (it has a `track:` section).
+    pub without_track: bool,
+}
+
+/// Linearise `model` at its static equilibrium on the ideal tangent track and compute its
+/// modes. The track's irregularities would move the equilibrium off centre, so a model with
+/// a `track:` section is linearised as [`Model::on_ideal_track`], not compiled again.
+pub fn linear_modes(model: &Model) -> Result<LinearModes, Error> {
+    let ideal = model.on_ideal_track();
+    let lin = linearise(ideal.as_ref().unwrap_or(model))?;
+    let modes = modes_of(&lin)?;
+    Ok(LinearModes {
+        lin,
+        modes,
+        without_track: ideal.is_some(),
+    })
+}
+
 /// The eigen-modes of a linearisation, sorted by natural frequency.
 pub fn modes_of(lin: &Linearisation) -> Result<Vec<Mode>, Error> {
     compute_modes(lin.a.as_ref(), &lin.names)
+}
+
+/// A CSV cell, quoted when it holds a comma, a quote or a line break.
+pub fn csv_cell(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn dominant_text(m: &Mode) -> String {
+    m.dominant(0.1)
+        .take(4)
+        .map(|p| format!("{} {:.2}∠{:.0}°", p.name, p.magnitude, p.phase_deg))
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// `modes.csv`: one row per mode with its frequencies, damping and dominant coordinates.
+pub fn modes_csv(modes: &[Mode]) -> String {
+    let mut s = String::from(
+        "mode,natural_frequency [Hz],damped_frequency [Hz],damping_ratio [-],re_lambda [1/s],im_lambda [1/s],dominant\n",
+    );
+    for (i, m) in modes.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{},{:e},{:e},{:e},{:e},{:e},{}",
+            i + 1,
+            m.natural_frequency_hz,
+            m.damped_frequency_hz,
+            m.damping_ratio,
+            m.eigenvalue.re,
+            m.eigenvalue.im,
+            csv_cell(&dominant_text(m))
+        );
+    }
+    s
 }
 
 /// A copy of `spec` running at `speed` [m/s].

@@ -51,7 +51,7 @@ fn bad(msg: String) -> Error {
 }
 
 pub fn run(a: &CompareArgs) -> Result<(), Error> {
-    let m = crate::model_cmds::load(&a.model, &a.set)?;
+    let m = engine::pipeline::load_model(&a.model, &a.set)?;
     if let Some(d) = a.duration
         && !(d > 0.0 && d.is_finite())
     {

@@ -5,12 +5,12 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use engine::analysis::modes::{Mode, ScanOptions};
+use engine::analysis::modes::ScanOptions;
 use engine::analysis::report::{markdown_table, modes_table};
 use engine::diag::{Error, Location};
 use engine::output::plot::{Plot, Series, Style};
 use engine::output::write_atomic;
-use engine::stability::{self, SpeedSweep, SweepPoint};
+use engine::stability::{self, SpeedSweep, SweepPoint, csv_cell, modes_csv};
 
 #[derive(Args, Debug)]
 pub struct StabilityArgs {
@@ -46,42 +46,6 @@ pub struct StabilityArgs {
 
 fn bad(msg: impl Into<String>) -> Error {
     Error::input(Location::None, msg)
-}
-
-fn csv_cell(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-fn dominant_text(m: &Mode) -> String {
-    m.dominant(0.1)
-        .take(4)
-        .map(|p| format!("{} {:.2}∠{:.0}°", p.name, p.magnitude, p.phase_deg))
-        .collect::<Vec<_>>()
-        .join("; ")
-}
-
-pub(crate) fn modes_csv(modes: &[Mode]) -> String {
-    let mut s = String::from(
-        "mode,natural_frequency [Hz],damped_frequency [Hz],damping_ratio [-],re_lambda [1/s],im_lambda [1/s],dominant\n",
-    );
-    for (i, m) in modes.iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "{},{:e},{:e},{:e},{:e},{:e},{}",
-            i + 1,
-            m.natural_frequency_hz,
-            m.damped_frequency_hz,
-            m.damping_ratio,
-            m.eigenvalue.re,
-            m.eigenvalue.im,
-            csv_cell(&dominant_text(m))
-        );
-    }
-    s
 }
 
 fn scan_rows(points: &[SweepPoint]) -> Vec<Vec<String>> {
@@ -164,7 +128,7 @@ pub fn run(a: &StabilityArgs) -> Result<(), Error> {
             )));
         }
     }
-    let spec = crate::model_cmds::load_spec(&a.model, &a.set)?;
+    let spec = engine::pipeline::load_spec(&a.model, &a.set)?;
     // Linear stability is about the vehicle on the ideal tangent track: the irregularities of a
     // `track:` section would move the equilibrium off centre (the nonlinear ramp keeps them).
     let mut linear_spec = spec.clone();

@@ -39,8 +39,19 @@ use scope::{ScopeId, Scopes};
 /// Standard gravity [m/s²] (ISO 80000-3 / CGPM 1901), used when the model gives none.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
+thread_local! {
+    static COMPILATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// How many times [`compile`] has run on this thread: the pipeline reports the difference
+/// over a run, so a test can hold `engine run` to one compilation of its model.
+pub fn compilations_on_this_thread() -> usize {
+    COMPILATIONS.with(std::cell::Cell::get)
+}
+
 /// Compile a specification into a model.
 pub fn compile(spec: &Spec) -> Result<Model, Error> {
+    COMPILATIONS.with(|c| c.set(c.get() + 1));
     let Flat {
         scopes,
         bodies: flat_bodies,
@@ -58,6 +69,7 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
     // ---- the track
     let mut g = Graph::new();
     let track = track::build(spec, &scopes, &model_dir, speed, &mut g)?;
+    let track_tables = track.tables().to_vec();
 
     // ---- bodies and the DOF table
     let mut bodies = Vec::with_capacity(flat_bodies.len());
@@ -277,7 +289,10 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
     let element_entries: Vec<ElementEntry> = built
         .into_iter()
         .zip(emitted)
-        .map(|(element, emitted)| ElementEntry { element, emitted })
+        .map(|(element, emitted)| ElementEntry {
+            element: element.into(),
+            emitted,
+        })
         .collect();
 
     // ---- output channels
@@ -357,6 +372,7 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
         settings,
         initial,
         analysis,
+        track_tables,
     })
 }
 

@@ -348,6 +348,12 @@ impl Graph {
 
     // ---- registration
 
+    /// Replace table `id` by another function of the same argument (the derivatives the
+    /// graph holds stay those of table nodes, so the structure is unchanged).
+    pub fn replace_table(&mut self, id: TableId, t: Arc<dyn TableFn>) {
+        self.tables[id.0 as usize] = t;
+    }
+
     pub fn add_table(&mut self, t: Arc<dyn TableFn>) -> TableId {
         self.tables.push(t);
         TableId(u32::try_from(self.tables.len() - 1).expect("table count fits u32"))

@@ -148,6 +148,14 @@ pub struct TapeBuffer {
 }
 
 impl Tape {
+    /// Evaluate table `new` wherever this tape evaluates table `old` (the same `Arc`).
+    pub fn replace_table(&mut self, old: &Arc<dyn TableFn>, new: &Arc<dyn TableFn>) {
+        for t in &mut self.tables {
+            if Arc::ptr_eq(t, old) {
+                *t = Arc::clone(new);
+            }
+        }
+    }
     /// Compile the given output nodes of `graph` into a tape.
     pub fn new(graph: &Graph, outputs: &[NodeId]) -> Self {
         // reachable nodes (and the calls whose outputs are used, with or without partials)

@@ -74,6 +74,33 @@ fn pick(p: crate::interp::Sample, kind: TableKind) -> f64 {
     }
 }
 
+/// A rail of the ideal track: every quantity zero (as a perfect track's inputs are), and the
+/// quantities [`pick`] leaves undefined undefined.
+#[derive(Debug)]
+struct IdealRail {
+    name: String,
+}
+
+impl TableFn for IdealRail {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn eval(&self, _s: f64, kind: TableKind) -> f64 {
+        match kind {
+            TableKind::Value | TableKind::D1 | TableKind::D2 => 0.0,
+            TableKind::D3 | TableKind::Integral => f64::NAN,
+        }
+    }
+}
+
+/// The table that replaces rail table `name` for the ideal track
+/// ([`crate::model::Model::on_ideal_track`]).
+pub fn ideal_rail(name: &str) -> Arc<dyn TableFn> {
+    Arc::new(IdealRail {
+        name: name.to_string(),
+    })
+}
+
 /// The track's contribution to a model's graph.
 #[derive(Debug, Clone)]
 pub struct TrackNodes {
@@ -142,6 +169,11 @@ impl TrackNodes {
 
     pub fn is_perfect(&self) -> bool {
         self.tables.is_none()
+    }
+
+    /// The rail tables registered in the graph (none for a perfect track).
+    pub fn tables(&self) -> &[TableId] {
+        self.tables.as_ref().map_or(&[], |t| t.as_slice())
     }
 
     /// The track under a point at nominal longitudinal position `x` [m].
