@@ -9,6 +9,7 @@ pub mod compare;
 pub mod compile;
 pub mod contact;
 pub mod convert;
+pub mod coords;
 pub mod describe;
 pub mod diag;
 pub mod expr;

@@ -12,6 +12,7 @@
 
 use std::path::PathBuf;
 
+pub use crate::coords::{Coord, Quantity};
 use crate::diag::{Location, Span};
 
 /// A value with the location it came from.
@@ -67,59 +68,6 @@ impl ExprSrc {
 
 /// A vector of three expressions.
 pub type Vec3Src = Spanned<[ExprSrc; 3]>;
-
-/// The six coordinates of a body, in the order of the DOF table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Coord {
-    X,
-    Y,
-    Z,
-    Roll,
-    Pitch,
-    Yaw,
-}
-
-impl Coord {
-    pub const ALL: [Coord; 6] = [
-        Coord::X,
-        Coord::Y,
-        Coord::Z,
-        Coord::Roll,
-        Coord::Pitch,
-        Coord::Yaw,
-    ];
-
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Coord::X => "x",
-            Coord::Y => "y",
-            Coord::Z => "z",
-            Coord::Roll => "roll",
-            Coord::Pitch => "pitch",
-            Coord::Yaw => "yaw",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "x" => Some(Coord::X),
-            "y" => Some(Coord::Y),
-            "z" => Some(Coord::Z),
-            "roll" | "phi" => Some(Coord::Roll),
-            "pitch" | "theta" => Some(Coord::Pitch),
-            "yaw" | "psi" => Some(Coord::Yaw),
-            _ => None,
-        }
-    }
-
-    pub fn is_rotation(self) -> bool {
-        self.index() >= 3
-    }
-}
 
 /// A named parameter: `k_primary: 1.22e6`.
 #[derive(Debug, Clone)]
@@ -431,38 +379,6 @@ pub struct InstanceSpec {
     pub offset: Option<Vec3Src>,
     pub parameters: Vec<ParamSpec>,
     pub loc: Location,
-}
-
-/// What an output channel measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Quantity {
-    Displacement,
-    Velocity,
-    Acceleration,
-    Force,
-    Deflection,
-}
-
-impl Quantity {
-    pub fn parse(s: &str) -> Option<Self> {
-        match s {
-            "displacement" | "position" => Some(Quantity::Displacement),
-            "velocity" => Some(Quantity::Velocity),
-            "acceleration" => Some(Quantity::Acceleration),
-            "force" => Some(Quantity::Force),
-            "deflection" => Some(Quantity::Deflection),
-            _ => None,
-        }
-    }
-    pub fn name(self) -> &'static str {
-        match self {
-            Quantity::Displacement => "displacement",
-            Quantity::Velocity => "velocity",
-            Quantity::Acceleration => "acceleration",
-            Quantity::Force => "force",
-            Quantity::Deflection => "deflection",
-        }
-    }
 }
 
 /// What an output channel is attached to.

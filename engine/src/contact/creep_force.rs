@@ -33,24 +33,7 @@ use num_dual::{Derivative, DualNum, DualSVec64};
 use super::fastsim::{FastsimGrid, Flexibilities, fastsim};
 use super::hertz::{HertzContact, HertzError, HertzTable, Material};
 use super::kalker::{KalkerCoefficients, KalkerTable};
-
-/// Tangential forces Fx, Fy [N] and spin moment Mz [N·m] on the wheel, in the contact frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CreepForces<D> {
-    pub fx: D,
-    pub fy: D,
-    pub mz: D,
-}
-
-impl<D: DualNum<Primitive = f64> + Copy> CreepForces<D> {
-    pub fn zero() -> Self {
-        Self {
-            fx: D::zero(),
-            fy: D::zero(),
-            mz: D::zero(),
-        }
-    }
-}
+pub use super::tangential::CreepForces;
 
 /// Parameters of Polach's method (Polach 2005, "Creep forces in simulations of traction
 /// vehicles running on adhesion limit", Wear 258:992–1000).

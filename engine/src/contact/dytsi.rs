@@ -37,7 +37,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use super::element::{ColumnTable, TableColumns, TabulatedColumns};
+use super::columns::{ColumnTable, TableColumns, TabulatedColumns};
 use crate::diag::{Error, Location};
 
 /// Number of columns DYTSI's contact forces use (the 13th is not used).

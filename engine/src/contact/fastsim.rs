@@ -22,8 +22,8 @@ use std::f64::consts::PI;
 use nalgebra::{Const, U1};
 use num_dual::{Derivative, DualNum, DualSVec64};
 
-use super::creep_force::CreepForces;
 use super::kalker::KalkerCoefficients;
+use super::tangential::CreepForces;
 
 /// How the ellipse is cut into strips.
 #[derive(Debug, Clone, Copy, PartialEq)]

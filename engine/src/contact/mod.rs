@@ -22,6 +22,7 @@
 //! - [`creep_force`]: creep-force laws (Kalker linear, saturated, FASTSIM, Polach);
 //! - [`fastsim`]: Kalker's simplified theory.
 
+pub mod columns;
 pub mod command;
 pub mod conicity;
 pub mod creep_force;
@@ -35,4 +36,5 @@ pub mod kalker;
 pub mod profile;
 pub mod profile_io;
 pub mod table;
+pub mod tangential;
 pub mod wheelset_contact;

@@ -25,11 +25,11 @@ mod lanes;
 use num_dual::{Dual64, DualNum};
 
 use self::lanes::{Mask, Pair};
-use super::{
-    B_MIN, NIN, Q_SMALL, QuasiStaticNormalFn, WHEEL_QUANTITIES, WheelsetContactFn, input, output,
-};
+use super::adapters::QuasiStaticNormalFn;
+use super::function::WheelsetContactFn;
+use super::layout::{B_MIN, NIN, Q_SMALL, Rows, WHEEL_QUANTITIES, input, output};
+use crate::contact::columns::{PACKED, packed_wheel};
 use crate::contact::creep_force::CreepLaw;
-use crate::contact::element::{PACKED, packed_wheel};
 use crate::contact::hertz::HertzTable;
 
 const ZERO: Pair = Pair::splat(0.0);
@@ -252,32 +252,6 @@ struct Wheels {
     /// Kalker's C11, C22, C23, C33 at m_x/m_y.
     kc: [Pair; 4],
     d_kc: [Pair; 4],
-}
-
-/// The rows of partials [`WheelsetContactFn::hand_derived`] computes: those of the
-/// generalised forces asked for (a model's Jacobian reads only those of its wheelset's
-/// degrees of freedom), and those of every other output or none.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct Rows {
-    pub(super) forces: [bool; 6],
-    pub(super) channels: bool,
-}
-
-impl Rows {
-    pub(super) const ALL: Self = Self {
-        forces: [true; 6],
-        channels: true,
-    };
-
-    /// From a mask over every output (`ExternalFn::eval_rows`).
-    pub(super) fn asked(rows: &[bool]) -> Self {
-        Self {
-            forces: std::array::from_fn(|k| rows[k]),
-            // a model's Jacobian reads the generalised forces' rows only, unless other
-            // outputs enter its right-hand side
-            channels: rows[output::WHEEL..].iter().fold(false, |a, r| a | r),
-        }
-    }
 }
 
 impl WheelsetContactFn {

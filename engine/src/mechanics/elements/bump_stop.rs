@@ -12,7 +12,7 @@ use crate::diag::Error;
 use crate::expr::{TableKind, table::PiecewiseLinear};
 use crate::mechanics::Assembly;
 
-use super::{
+use super::force_element::{
     Attachment, Emitted, ForceElement, apply_pair, axial_channels, dot_const, fmt_num,
     relative_motion,
 };

@@ -9,12 +9,14 @@
 
 use std::fmt::Write as _;
 
+use crate::coords::{Coord, Quantity};
 use crate::diag::Error;
 use crate::expr::NodeId;
 use crate::mechanics::Assembly;
-use crate::spec::{Coord, Quantity};
 
-use super::{Attachment, ElementChannel, Emitted, ForceElement, apply_pair, fmt3, relative_motion};
+use super::force_element::{
+    Attachment, ElementChannel, Emitted, ForceElement, apply_pair, fmt3, relative_motion,
+};
 
 #[derive(Debug, Clone)]
 pub struct SpringDamper {

@@ -4,11 +4,11 @@
 //! `M = k Δ + c Δ̇` with `Δ = θ_to − θ_from` about the axis; `−M` acts on `to`, `+M` on
 //! `from`. Potential `½ k Δ²`; absorbed power `c Δ̇²`.
 
+use crate::coords::{Coord, Quantity};
 use crate::diag::Error;
 use crate::mechanics::Assembly;
-use crate::spec::{Coord, Quantity};
 
-use super::{Attachment, ElementChannel, Emitted, ForceElement, fmt_num};
+use super::force_element::{Attachment, ElementChannel, Emitted, ForceElement, fmt_num};
 
 #[derive(Debug, Clone)]
 pub struct Torsion {
