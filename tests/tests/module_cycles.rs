@@ -1,7 +1,7 @@
 //! No import cycles between the files of the engine library and of the `engine` command.
 //!
-//! Every `use` item of every `.rs` file (at any depth: in inline modules and function bodies
-//! too) is resolved to the module file it names — `crate::a::b::C` to the deepest of
+//! Every `use` item and every path in code (`crate::a::b::f()`, `super::x::T`) of every `.rs`
+//! file, at any depth (inline modules, function bodies), is resolved to the module file it names — `crate::a::b::C` to the deepest of
 //! `a/b.rs`, `a/b/mod.rs`, `a.rs`, `a/mod.rs` that exists — and the graph of those file-level
 //! modules must be acyclic. Declaring a submodule (`mod x;`) is not an import: a parent may
 //! declare and re-export its children, but a child that imports its parent while the parent
@@ -101,6 +101,16 @@ impl<'ast> Visit<'ast> for Uses {
             self.tree(&mut prefix, &u.tree);
         }
     }
+    fn visit_path(&mut self, p: &'ast syn::Path) {
+        // `resolve` keeps those that name a module of the crate
+        if p.leading_colon.is_none() {
+            let segs = p.segments.iter().map(|s| s.ident.to_string()).collect();
+            self.found.push((self.inline.clone(), segs));
+        }
+        syn::visit::visit_path(self, p);
+    }
+    // `pub(super)` names who may see an item, not what it uses
+    fn visit_vis_restricted(&mut self, _: &'ast syn::VisRestricted) {}
     fn visit_item_mod(&mut self, m: &'ast syn::ItemMod) {
         if test_only(&m.attrs) {
             if m.content.is_none() && self.inline.is_empty() {
@@ -239,22 +249,60 @@ fn find_cycle<N: Ord + Clone>(graph: &BTreeMap<N, BTreeSet<N>>) -> Option<Vec<N>
     None
 }
 
+/// The groups of modules that import each other (strongly connected components with more
+/// than one module), for the failure message.
+fn entangled<N: Ord + Clone>(graph: &BTreeMap<N, BTreeSet<N>>) -> Vec<BTreeSet<N>> {
+    let reach = |from: &N| {
+        let mut seen = BTreeSet::new();
+        let mut todo = vec![from.clone()];
+        while let Some(n) = todo.pop() {
+            for t in graph.get(&n).into_iter().flatten() {
+                if seen.insert(t.clone()) {
+                    todo.push(t.clone());
+                }
+            }
+        }
+        seen
+    };
+    let reachable: BTreeMap<&N, BTreeSet<N>> = graph.keys().map(|n| (n, reach(n))).collect();
+    let mut groups: Vec<BTreeSet<N>> = Vec::new();
+    for n in graph.keys() {
+        if !reachable[n].contains(n) || groups.iter().any(|g| g.contains(n)) {
+            continue;
+        }
+        groups.push(
+            reachable[n]
+                .iter()
+                .filter(|m| reachable[*m].contains(n))
+                .cloned()
+                .collect(),
+        );
+    }
+    groups
+}
+
 fn assert_acyclic(src: &str) {
     let root = engine_tests::repo_path(src);
     let graph = import_graph(&root);
     assert!(graph.len() > 5, "{} modules in {src}", graph.len());
+    let name = |m: &ModPath| {
+        if m.is_empty() {
+            "<root>".into()
+        } else {
+            m.join("/")
+        }
+    };
     if let Some(c) = find_cycle(&graph) {
-        let names: Vec<String> = c
+        let cycle: Vec<String> = c.iter().map(name).collect();
+        let groups: Vec<String> = entangled(&graph)
             .iter()
-            .map(|m| {
-                if m.is_empty() {
-                    "<root>".into()
-                } else {
-                    m.join("/")
-                }
-            })
+            .map(|g| g.iter().map(name).collect::<Vec<_>>().join(", "))
             .collect();
-        panic!("import cycle in {src}: {}", names.join(" → "));
+        panic!(
+            "import cycle in {src}: {}\nmodules importing each other:\n  {}",
+            cycle.join(" → "),
+            groups.join("\n  ")
+        );
     }
 }
 
@@ -328,15 +376,13 @@ fn cycles_of_synthetic_sources_are_found() {
         "pub mod helper { pub fn f() {} }\nuse self::helper::f;\n\
          #[cfg(test)]\nmod tests { use crate::a::kernel::Thing; }\n",
     );
+    // visibility restrictions are no imports
     put(
         "a/kernel.rs",
-        "pub struct Thing;\nuse crate::b::helper::f;\n",
-    );
-    put(
-        "b.rs",
-        "pub mod helper { pub fn f() {} }\nuse self::helper::f;\n",
+        "pub(super) struct Thing;\npub(crate) fn g() {}\nuse crate::b::helper::f;\n",
     );
     let g = import_graph(dir.path());
+    assert!(!g.contains_key(&path("a/tests")));
     assert_eq!(g[&path("a")], BTreeSet::from([path("a/kernel")]));
     assert_eq!(g[&path("a/kernel")], BTreeSet::from([path("b")]));
     assert!(
@@ -359,6 +405,15 @@ fn cycles_of_synthetic_sources_are_found() {
         c.contains(&path("a")) && c.contains(&path("a/kernel")),
         "{c:?}"
     );
+
+    // a path in code is an import too: a/kernel calls into a
+    put(
+        "a/kernel.rs",
+        "pub struct Thing;\nfn f() -> u8 { crate::a::other() }\n",
+    );
+    let g = import_graph(dir.path());
+    assert!(g[&path("a/kernel")].contains(&path("a")), "{g:?}");
+    assert!(find_cycle(&g).is_some());
 
     // a longer one through a grouped import in an inline module: b → a/kernel → b
     put(
