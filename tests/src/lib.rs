@@ -39,14 +39,10 @@ pub fn shipped_models() -> Vec<PathBuf> {
     out
 }
 
-/// Load and compile a model file, overriding global parameters.
+/// Load and compile a model file, overriding global parameters (as `--set name=value`).
 pub fn compile_with(path: &Path, set: &[(&str, &str)]) -> Model {
-    let mut spec = engine::load::load_model(path).unwrap_or_else(|e| panic!("{}", e.render()));
-    for (n, v) in set {
-        spec.set_parameter(n, v)
-            .unwrap_or_else(|e| panic!("{}", e.render()));
-    }
-    engine::compile::compile(&spec).unwrap_or_else(|e| panic!("{}", e.render()))
+    let set: Vec<String> = set.iter().map(|(n, v)| format!("{n}={v}")).collect();
+    engine::pipeline::load_model(path, &set).unwrap_or_else(|e| panic!("{}", e.render()))
 }
 
 /// Compile a model from YAML text (for error tests and small synthetic models).
