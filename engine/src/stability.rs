@@ -464,7 +464,7 @@ mod tests {
     }
 
     /// The Jacobian from the tapes against central finite differences of the right-hand side
-    /// at the static equilibrium of the seed's wheelset (contact tables, Hertz, Kalker creep,
+    /// at the static equilibrium of the wheelset of Touati et al. 2018 (contact tables, Hertz, Kalker creep,
     /// gyroscopic terms): the linearisation is exact up to the difference quotient's error.
     #[test]
     fn jacobian_of_the_wheelset_matches_finite_differences_at_equilibrium() {

@@ -299,7 +299,7 @@ mod tests {
     }
 
     #[test]
-    fn the_issue_commands_run_end_to_end() {
+    fn the_documented_commands_run_end_to_end() {
         let d = scratch("e2e");
         let p = |f: &str| d.join(f).display().to_string();
         track(&[

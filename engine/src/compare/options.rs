@@ -7,7 +7,7 @@ use solvers::{Method, Settings as SolverSettings};
 use crate::diag::{Error, Location};
 use crate::model::Model;
 
-/// The methods compared by default, in the order of the issue.
+/// The methods compared by default: the three diffsol methods, then the project's own.
 pub const DEFAULT_METHODS: [&str; 6] = ["bdf", "esdirk34", "tr-bdf2", "dopri5", "rk4", "gen-alpha"];
 /// The default tolerances: every decade from 1e-3 to 1e-8.
 pub const DEFAULT_TOLERANCES: &str = "1e-3:1e-8";

@@ -237,7 +237,7 @@ fn short_runs_are_repeated_up_to_the_limit() {
 }
 
 #[test]
-fn csv_has_the_columns_of_issue_6() {
+fn csv_has_one_column_per_measure() {
     let m = vertical_car();
     let opts = CompareOptions {
         methods: vec![Method::Rk4, Method::parse("gen-alpha").unwrap()],

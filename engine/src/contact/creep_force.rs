@@ -2,7 +2,7 @@
 //! the contact ellipse, the normal force, the creepages and the friction coefficient.
 //!
 //! Laws, selectable per contact element ([`CreepLaw`]):
-//! - Kalker's linear theory (the seed's law): Fx = −f11 ξx, Fy = −f22 ξy − f23 φ,
+//! - Kalker's linear theory (the law of Touati et al. 2018): Fx = −f11 ξx, Fy = −f22 ξy − f23 φ,
 //!   Mz = f23 ξy − f33 φ (Kalker 1967; form of CONTACT `m_hertz.f90`);
 //! - linear with Johnson–Vermeulen saturation (1964): the cubic of the resultant of the
 //!   creepage forces without spin (JV's theory has no spin, so φ is ignored and Mz = 0);
@@ -59,7 +59,7 @@ impl Default for PolachParams {
 /// A creep-force law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CreepLaw {
-    /// Kalker's linear theory, unbounded (the seed).
+    /// Kalker's linear theory, unbounded (as in Touati et al. 2018).
     KalkerLinear,
     /// Kalker linear without spin, Johnson–Vermeulen cubic saturation at μN.
     JohnsonVermeulen,
@@ -493,7 +493,8 @@ mod tests {
         all_laws().into_iter().skip(1).collect()
     }
 
-    /// A tread contact like the Corail wheel of contact-mechanics.md §7.
+    /// A tread contact like the Corail wheel of the Hertz worked example, `docs/sources.md`
+    /// \[Johnson 1985\] (N = 51.5 kN, r0 = 0.445 m, cone on a R300 crown).
     fn tread(xi_x: f64, xi_y: f64, phi: f64) -> CreepInput<f64> {
         CreepInput {
             normal_force: 51.5e3,
@@ -528,7 +529,7 @@ mod tests {
 
     #[test]
     fn yawed_wheelset_is_pushed_along_its_heading() {
-        // contact-mechanics.md §5: ψ > 0, ẏ = 0, y = 0, V > 0 on cones of conicity γ:
+        // linear wheelset creepages (docs/sources.md [Kalker 1967]): ψ > 0, ẏ = 0, y = 0, V > 0 on cones of conicity γ:
         // ξx = 0, ξy = −ψ on both wheels, φ = ∓γ/r0 (left/right). The creep force must push
         // the wheelset along its heading: Fy > 0 on both wheels.
         let (psi, gamma, r0) = (5e-3, 0.05, 0.445);

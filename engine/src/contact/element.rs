@@ -25,8 +25,8 @@
 //!   longitudinal offset of the contact of a yawed wheel included):
 //!   `v_x = V + ẋ − (Ω + θ̇) r_i − ψ̇ l_i`, `v_y = ẏ_r + (φ̇_r − Ω ψ) r_i`, `v_z = ż_r + φ̇_r l_i`;
 //!   creepages `ξx = v_x/V`, `ξy = (v_y cos γ_i + s_i v_z sin γ_i)/V`, spin
-//!   `φ_i = [−s_i (Ω + θ̇) sin γ_i + (ψ̇ + Ω φ_r) cos γ_i]/V` (contact-mechanics.md §5;
-//!   NOTATION.md, contact mechanics);
+//!   `φ_i = [−s_i (Ω + θ̇) sin γ_i + (ψ̇ + Ω φ_r) cos γ_i]/V` (linear wheelset
+//!   creepages, `docs/sources.md` \[Kalker 1967\]; NOTATION.md, contact mechanics);
 //! - force on the wheelset `F_i = Fx x̂ + Fy t_i + N_i n_i` at `(0, l_i, −(r_i − φ_r l_i))` from
 //!   its centre, plus the spin moment `Mz n_i`.
 //!
@@ -79,8 +79,8 @@ pub struct WheelRail {
     pub yq_limit: Option<f64>,
     pub stop_on_lift_off: bool,
     pub law_name: String,
-    /// Tangential (creep) forces on; off, only the normal forces act (the seed's "null creep
-    /// forces" case).
+    /// Tangential (creep) forces on; off, only the normal forces act (the "null creep
+    /// forces" case of Touati et al. 2018).
     pub creep_forces: bool,
     /// Normal contact damping [N s/m]: a force −c δ̇n along each contact normal (the wheel
     /// cannot be pulled: the total normal force stays ≥ 0).

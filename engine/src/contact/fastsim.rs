@@ -7,8 +7,8 @@
 //! traction) toward the trailing edge, and wherever it exceeds the traction bound μ p_n of the
 //! parabolic pressure p_n = (2N/(πab))(1 − x²/a² − y²/b²) it is scaled back onto it (local
 //! slip). Three flexibilities L1, L2, L3 (for ξx, ξy and spin) are chosen so that the
-//! small-creepage limit reproduces Kalker's linear f11, f22, f23 (Kalker 1990, §5.2; the
-//! ratios are in `shared/reference/contact-mechanics.md` §4).
+//! small-creepage limit reproduces Kalker's linear f11, f22, f23 (Kalker 1990, §5.2;
+//! L1 = 8a/(3GC11), L2 = 8a/(3GC22), L3 = πa√(a/b)/(4GC23): `docs/sources.md` \[Kalker 1982\]).
 //!
 //! The core works in Kalker's normalised variables on the unit circle; [`fastsim`] maps
 //! dimensional creepages onto it. Everything is generic over a `num_dual` scalar: the

@@ -6,8 +6,8 @@
 //! `s`, so their time derivatives (`d/dt = V d/ds`) and the Jacobian stay exact. A model
 //! without a track runs on a perfect track: every input is zero.
 //!
-//! Combinations (reference track-geometry.md §8, y left, z up): alignment
-//! `y_a = (y_L + y_R)/2`, level `z_v = (z_L + z_R)/2`, cross level as a roll angle
+//! Combinations (common practice, `docs/sources.md` \[Track synthesis\]; y left, z up):
+//! alignment `y_a = (y_L + y_R)/2`, level `z_v = (z_L + z_R)/2`, cross level as a roll angle
 //! `φ_t = (z_L − z_R)/(2 b0)` with b0 the half contact-point base, gauge deviation
 //! `Δg = y_L − y_R`.
 
