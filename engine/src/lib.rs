@@ -24,5 +24,6 @@ pub mod postprocess;
 pub mod simulate;
 pub mod spec;
 pub mod stability;
+pub mod stability_study;
 pub mod textdata;
 pub mod track;
