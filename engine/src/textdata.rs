@@ -116,6 +116,33 @@ impl Table {
         text: &str,
         pow10: impl Fn(&str) -> i32,
     ) -> Result<Self, Error> {
+        Self::parse_impl(path, text, pow10, &|_, _| true)
+    }
+
+    /// Read a table in which only the columns named in `needed` (by header; without a header,
+    /// the first `needed.len()` columns) must hold finite numbers: other columns may hold NaN
+    /// or infinities, as the engine's own tables do where a quantity does not exist (e.g. the
+    /// secondary contact of `contact_table.csv`).
+    pub fn read_needing(path: &Path, needed: &[&str]) -> Result<Self, Error> {
+        let text = crate::diag::read_text(path)?;
+        Self::parse_needing(path, &text, needed)
+    }
+
+    /// [`Table::read_needing`] from text.
+    pub fn parse_needing(path: &Path, text: &str, needed: &[&str]) -> Result<Self, Error> {
+        Self::parse_impl(path, text, |_| 0, &|name, j| match name {
+            Some(n) => needed.contains(&n),
+            None => j < needed.len(),
+        })
+    }
+
+    /// The parser; `finite(name, column)` says whether a column must hold finite numbers.
+    fn parse_impl(
+        path: &Path,
+        text: &str,
+        pow10: impl Fn(&str) -> i32,
+        finite: &dyn Fn(Option<&str>, usize) -> bool,
+    ) -> Result<Self, Error> {
         let mut scale: Vec<i32> = Vec::new();
         let mut header = None;
         let mut header_line = 0;
@@ -154,9 +181,10 @@ impl Table {
                 ));
             }
             let mut row = Vec::with_capacity(ncol);
-            for ((col, f), v) in fields.iter().zip(&numeric) {
+            for (j, ((col, f), v)) in fields.iter().zip(&numeric).enumerate() {
+                let name = header.as_ref().and_then(|h| h.get(j)).map(String::as_str);
                 match v {
-                    Some(v) if v.is_finite() => row.push(*v),
+                    Some(v) if v.is_finite() || !finite(name, j) => row.push(*v),
                     Some(_) => {
                         return Err(Error::input(
                             Location::line_col(path, lineno, col + 1),
@@ -286,6 +314,13 @@ mod tests {
             "{e}"
         );
         assert!(Table::parse(Path::new("e.csv"), "# only\n").is_err());
+        // a column that is not needed may hold NaN; a needed one may not
+        let t = Table::parse_needing(Path::new("p.csv"), "a,b\n1,NaN\n2,3\n", &["a"]).unwrap();
+        assert!(t.rows[0][1].is_nan() && t.rows[1][1] == 3.0);
+        let e = Table::parse_needing(Path::new("p.csv"), "a,b\n1,2\nNaN,3\n", &["a"]).unwrap_err();
+        assert!(e.to_string().starts_with("p.csv:3:1: value 'NaN'"), "{e}");
+        let e = Table::parse_needing(Path::new("p.csv"), "1,2\n3,inf\n", &["a", "b"]).unwrap_err();
+        assert!(e.to_string().contains("not a finite number"), "{e}");
     }
 
     #[test]

@@ -396,3 +396,27 @@ fn an_unknown_profile_name_lists_the_built_in_ones() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The engine's own contact table (whose secondary-contact columns hold NaN where there is no
+/// secondary contact) is a valid Δr table for `engine conicity --delta-r`.
+#[test]
+fn conicity_reads_the_contact_table_that_engine_contact_writes() {
+    let out = out_dir("own_table");
+    let o = engine(&["contact", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let table = out.join("contact_table.csv");
+    assert!(std::fs::read_to_string(&table).unwrap().contains("NaN"));
+    let conicity = out.join("conicity");
+    let o = engine(&[
+        "conicity",
+        "--delta-r",
+        table.to_str().unwrap(),
+        "--amplitudes",
+        "1:1:6",
+        "--out",
+        conicity.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(conicity.join("conicity.csv").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}

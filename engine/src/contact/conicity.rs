@@ -130,7 +130,8 @@ impl DeltaRFunction {
     /// Read a CSV/whitespace table with columns `y_mm, delta_r_mm` (by header, else the first
     /// two columns) in the given convention, converting to the engine convention and metres.
     pub fn read(path: &Path, convention: DeltaRConvention) -> Result<Self, Error> {
-        let t = Table::read(path)?;
+        // only these two columns matter: a contact table's other columns may hold NaN
+        let t = Table::read_needing(path, &["y_mm", "delta_r_mm"])?;
         Self::from_table(&t, convention)
     }
 
@@ -164,6 +165,22 @@ impl DeltaRFunction {
                 Location::file(&t.path),
                 format!("a Δr table needs at least 3 rows, found {}", t.nrows()),
             ));
+        }
+        // the columns used must be finite (a table read with other columns allowed to be NaN)
+        for (k, row) in t.rows.iter().enumerate() {
+            if let Some(&(j, _)) = [(jy, "y"), (jd, "Δr")]
+                .iter()
+                .find(|(j, _)| !row[*j].is_finite())
+            {
+                return Err(Error::input(
+                    Location::line(&t.path, t.row_lines[k]),
+                    format!(
+                        "value {} in column {} is not a finite number",
+                        row[j],
+                        j + 1
+                    ),
+                ));
+            }
         }
         t.require_increasing(jy, "y_mm")?;
         let mut y: Vec<f64> = t.column(jy).iter().map(|v| v * 1e-3).collect();
