@@ -132,18 +132,15 @@ impl Check {
         tolerance: Tolerance,
         unit: impl Into<String>,
     ) -> Self {
+        let pass = tolerance.contains(value, reference);
         Self {
             quantity: quantity.into(),
             value,
             reference,
             tolerance,
             unit: unit.into(),
-            pass: tolerance.contains(value, reference),
-            status: if tolerance.contains(value, reference) {
-                Status::Pass
-            } else {
-                Status::Fail
-            },
+            pass,
+            status: if pass { Status::Pass } else { Status::Fail },
             note: String::new(),
         }
     }

@@ -135,25 +135,28 @@ fn every_case_runs_and_only_listed_discrepancies_fail() {
     assert!(Summary::of(results).passed());
 }
 
-/// A check's status follows its tolerance and the list, nothing else: KNOWN exactly for the
-/// listed checks outside their tolerance.
+/// Every entry of the shipped list applies: its check exists, lies outside its tolerance and is
+/// reported KNOWN, and no other check is KNOWN. (The mapping from tolerance and list to a
+/// status is tested on its own in `known.rs`.)
 #[test]
-fn known_status_exactly_for_the_listed_checks_outside_their_tolerance() {
+fn every_listed_discrepancy_is_a_known_failing_check() {
     let known = Known::shipped();
-    let mut n_known = 0;
-    for r in full_registry() {
-        for c in &r.checks {
-            let listed = known.find(&r.id, &c.quantity).is_some();
-            let expected = match (c.tolerance.contains(c.value, c.reference), listed) {
-                (true, false) => Status::Pass,
-                (false, false) => Status::Fail,
-                (false, true) => Status::Known,
-                (true, true) => Status::Fixed,
-            };
-            assert_eq!(c.status, expected, "{} / {}", r.id, c.quantity);
-            n_known += usize::from(c.status == Status::Known);
-        }
+    let results = full_registry();
+    for d in &known.entries {
+        let c = results
+            .iter()
+            .filter(|r| r.id == d.case)
+            .flat_map(|r| &r.checks)
+            .find(|c| c.quantity == d.check)
+            .unwrap_or_else(|| panic!("{} / {}: no such check", d.case, d.check));
+        assert!(!c.pass, "{} / {} passes", d.case, d.check);
+        assert_eq!(c.status, Status::Known, "{} / {}", d.case, d.check);
     }
+    let n_known = results
+        .iter()
+        .flat_map(|r| &r.checks)
+        .filter(|c| c.status == Status::Known)
+        .count();
     assert_eq!(n_known, known.entries.len());
 }
 

@@ -7,8 +7,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::contact::command::{
-    BUILTIN_RAILS, BUILTIN_WHEELS, ProfileOptions, ProfileSource, parse_inclination,
-    unknown_profile,
+    ProfileOptions, ProfileSource, builtin_profiles, parse_inclination, unknown_profile,
 };
 use crate::contact::creep_force::{ContactMechanics, CreepLaw, PolachParams};
 use crate::contact::dytsi::{RsgeoTable, is_rsgeo_path};
@@ -375,12 +374,9 @@ impl Ctx<'_> {
                     ProfileSource::File(f) => {
                         let path = self.data_path(&f.to_string_lossy());
                         if let Some(mut m) = unknown_profile(&p.value, &path, what) {
-                            let builtins = if what == "wheel" {
-                                BUILTIN_WHEELS
-                            } else {
-                                BUILTIN_RAILS
-                            };
-                            if let Some(c) = super::flatten::closest(&p.value, builtins) {
+                            if let Some(c) =
+                                super::flatten::closest(&p.value, builtin_profiles(what))
+                            {
                                 m = format!("{m}; did you mean '{c}'?");
                             }
                             return Err(Error::input(p.loc.clone(), m));

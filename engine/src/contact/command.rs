@@ -47,6 +47,15 @@ pub const BUILTIN_WHEELS: &[&str] = &["S1002", "cone(λ)"];
 /// The built-in rail profiles.
 pub const BUILTIN_RAILS: &[&str] = &["54E1", "60E1", "knife_edge(ρ)"];
 
+/// The built-in profiles of `what` ("wheel" or "rail").
+pub fn builtin_profiles(what: &str) -> &'static [&'static str] {
+    if what == "wheel" {
+        BUILTIN_WHEELS
+    } else {
+        BUILTIN_RAILS
+    }
+}
+
 /// The message for a profile written as a bare name (no directory, no extension) that is
 /// neither built in nor an existing file; `None` otherwise (a missing or unreadable file is
 /// then reported by its reader). `given` is the text as written, `what` "wheel" or "rail".
@@ -56,11 +65,7 @@ pub fn unknown_profile(given: &str, path: &Path, what: &str) -> Option<String> {
     if path.exists() || !looks_like_a_name {
         return None;
     }
-    let builtins = if what == "wheel" {
-        BUILTIN_WHEELS
-    } else {
-        BUILTIN_RAILS
-    };
+    let builtins = builtin_profiles(what);
     Some(format!(
         "'{given}' is neither a built-in {what} profile nor a file ({} not found); built-in {what} \
          profiles: {}",
