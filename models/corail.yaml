@@ -87,6 +87,10 @@ parameters:
   gauge: 1.435             # m
   flange_back: 1.360       # m
   friction: 0.4            # wheel-rail friction for the Nadal limit (dry rail, docs/sources.md [Johnson 1985])
+  run_in: 50               # m, irregularities faded in ahead of the leading wheelset (the
+                           #   engine's default, docs/usage.md)
+  section: 1750            # m, the measured section of Touati et al. 2018 (section 3.3)
+  track_seed: 1            # random phases of the synthetic track (--set track_seed=7)
 
 speed: V
 
@@ -205,14 +209,19 @@ outputs:
 
 track:
   spectrum: german-low     # ORE B176 / DB low-disturbance spectrum (track::spectra); synthetic
-  seed: 1
-  length: 1750 + 2 * (a + c) + 1   # m: the paper's 1750 m under every wheelset, plus the car
+  seed: track_seed
+  # m: the run-in, the paper's 1750 m under every wheelset, the car's length (twice), and the
+  # record's 20 m end taper
+  length: run_in + section + 4 * (a + c) + 20 + 1
   dx: 0.25                 # m, EN 13848-1 sampling step
   band: [3, 70]            # m, the paper's filter band (section 3.1)
   start: a + c + 0.5       # m: the rear wheelset starts on the record
+  run_in: run_in           # the vehicle starts on the ideal track; analyses begin after it
 
 simulation:
-  duration: 1750 / V       # s, the 1750 m section at 114 km/h (55.3 s)
+  # s: until the rear wheelset has run the paper's 1750 m after the run-in (57.5 s); the
+  # analyses leave out the first (2 (a + c) + run_in) / V = 2.3 s
+  duration: (run_in + 2 * (a + c) + section) / V
   output_rate: 200
   # DOPRI5 (explicit) at rtol 1e-4: its analyses as close to a BDF rtol-1e-7 reference as
   # BDF's at rtol 1e-5 (PSD band power within 0.9 % in each of 19 runs, W_z 0.02 %, N_MV

@@ -154,6 +154,8 @@ pub struct Model {
     pub analysis: Option<crate::analysis::AnalysisConfig>,
     /// The rail tables of the model's `track:` section (none on a perfect track).
     pub track_tables: Vec<TableId>,
+    /// Values that are legal but implausible (printed by `check` and `run`, never fatal).
+    pub warnings: Vec<crate::diag::Diagnostic>,
 }
 
 impl Model {
@@ -171,14 +173,29 @@ impl Model {
     /// of the vehicle without compiling the model again (the rails enter only as tables of
     /// the distance run, which depend on time alone). `None` when the model has no track.
     pub fn on_ideal_track(&self) -> Option<Model> {
+        self.with_rails(|old| crate::mechanics::track_input::ideal_rail(old.name()))
+    }
+
+    /// This model with its track irregularities times `factor` (the same graph and tapes):
+    /// the steps of a continuation from the ideal track (`factor` 0) to the model's track
+    /// (1). `None` when the model has no track.
+    pub fn on_scaled_track(&self, factor: f64) -> Option<Model> {
+        self.with_rails(|old| crate::mechanics::track_input::scaled_rail(old, factor))
+    }
+
+    /// A copy with every rail table replaced by `new(old)`.
+    fn with_rails(
+        &self,
+        new: impl Fn(&Arc<dyn crate::expr::TableFn>) -> Arc<dyn crate::expr::TableFn>,
+    ) -> Option<Model> {
         if !self.has_track() {
             return None;
         }
         let mut m = self.clone();
         for &id in &self.track_tables {
             let old = Arc::clone(self.graph.table(id));
-            let ideal = crate::mechanics::track_input::ideal_rail(old.name());
-            m.graph.replace_table(id, Arc::clone(&ideal));
+            let replacement = new(&old);
+            m.graph.replace_table(id, Arc::clone(&replacement));
             for tape in [
                 &mut m.rhs_tape,
                 &mut m.jac_tape,
@@ -187,7 +204,7 @@ impl Model {
                 &mut m.event_tape,
                 &mut m.guess_tape,
             ] {
-                tape.replace_table(&old, &ideal);
+                tape.replace_table(&old, &replacement);
             }
         }
         Some(m)

@@ -38,7 +38,69 @@ pub struct Equilibrium {
 /// solved by SVD so that coordinates with no restoring force (a free rigid-body mode) keep
 /// their value instead of making the step singular.
 pub fn static_equilibrium(model: &Model) -> Result<Equilibrium, Error> {
-    equilibrium_with(model, &vec![0.0; model.nstates()], &[])
+    let zero = vec![0.0; model.nstates()];
+    match equilibrium_with(model, &zero, &[]) {
+        Err(Error::Numerical(direct)) if model.has_track() => {
+            continuation(model, &zero).map_err(|e| match e {
+                Error::Numerical(m) => {
+                    Error::Numerical(format!("{m} (Newton from the nominal position: {direct})"))
+                }
+                other => other,
+            })
+        }
+        other => other,
+    }
+}
+
+/// The static equilibrium on the track at t = 0 by continuation from the ideal track: the
+/// irregularities are scaled from 0 to 1 in steps that shrink where Newton fails and grow
+/// where it converges, each step starting from the previous equilibrium. Used when Newton
+/// from the nominal position finds none (irregularities of several millimetres under every
+/// wheelset put the start far from the nominal position, and the contact geometry of real
+/// profiles is far from linear there).
+fn continuation(model: &Model, start: &[f64]) -> Result<Equilibrium, Error> {
+    let ideal = model.on_scaled_track(0.0).expect("a model with a track");
+    let mut eq = equilibrium_with(&ideal, start, &[]).map_err(|e| match e {
+        Error::Numerical(m) => Error::Numerical(format!("on the ideal track: {m}")),
+        other => other,
+    })?;
+    let mut iterations = eq.iterations;
+    let (mut done, mut step) = (0.0_f64, 0.25_f64);
+    // the smallest step tried before giving up: 1e-4 of the irregularities
+    const MIN_STEP: f64 = 1e-4;
+    while done < 1.0 {
+        let next = (done + step).min(1.0);
+        let scaled;
+        let m = if next >= 1.0 {
+            model
+        } else {
+            scaled = model.on_scaled_track(next).expect("a model with a track");
+            &scaled
+        };
+        match newton(m, &eq.state, &[], false) {
+            Ok(e) => {
+                iterations += e.iterations;
+                eq = e;
+                done = next;
+                step = (2.0 * step).min(0.5);
+            }
+            Err(Error::Numerical(msg)) => {
+                step *= 0.25;
+                if step < MIN_STEP {
+                    return Err(Error::Numerical(format!(
+                        "no static equilibrium on the irregular track at the start: a \
+                         continuation from the ideal track reached {:.2} % of the \
+                         irregularities, then {msg}; a run-in (`track: {{run_in: 50}}`, the \
+                         default) starts the vehicle on the ideal track",
+                        100.0 * done
+                    )));
+                }
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    eq.iterations = iterations;
+    Ok(eq)
 }
 
 /// The static equilibrium with some positions held at their values in `start` (the
@@ -48,6 +110,18 @@ pub fn equilibrium_with(
     model: &Model,
     start: &[f64],
     held: &[usize],
+) -> Result<Equilibrium, Error> {
+    newton(model, start, held, true)
+}
+
+/// Newton on the static equations from `start`; `predict`: first replace the coordinates
+/// elements can predict by their prediction (off when `start` is already an equilibrium
+/// nearby, as in a continuation).
+fn newton(
+    model: &Model,
+    start: &[f64],
+    held: &[usize],
+    predict: bool,
 ) -> Result<Equilibrium, Error> {
     let n = model.ndof();
     let ns = model.nstates();
@@ -73,7 +147,7 @@ pub fn equilibrium_with(
     };
     // start the coordinates that elements can predict (a wheelset's roll on its contact
     // geometry) from their prediction: the residual can be flat far from it
-    if !model.guesses.is_empty() {
+    if predict && !model.guesses.is_empty() {
         let mut g = vec![0.0; model.guesses.len()];
         for _ in 0..3 {
             model.eval_guesses(&mut data, 0.0, &y, &mut g);
@@ -161,14 +235,16 @@ pub fn equilibrium_with(
         }
     }
     if res.is_nan() || res > tol.max(1e-9) {
-        let worst = rows
+        let mut worst = rows.clone();
+        worst.sort_by(|a, b| f[*b].abs().total_cmp(&f[*a].abs()));
+        let list: Vec<String> = worst
             .iter()
-            .copied()
-            .max_by(|a, b| f[*a].abs().total_cmp(&f[*b].abs()))
-            .map(|r| model.state_name(r))
-            .unwrap_or_default();
+            .take(3)
+            .map(|&r| format!("{} ({:.3e})", model.state_name(r), f[r]))
+            .collect();
         return Err(Error::Numerical(format!(
-            "no static equilibrium found after {it} Newton iterations: largest residual {res:.3e} in the equation of {worst}"
+            "no static equilibrium found after {it} Newton iterations: largest residual {res:.3e}; largest residuals in the equations of {}",
+            list.join(", ")
         )));
     }
     Ok(Equilibrium {

@@ -330,6 +330,9 @@ pub struct TrackSpec {
     pub start: Option<ExprSrc>,
     /// Length over which the irregularity fades in and out at the record ends [m].
     pub taper: Option<ExprSrc>,
+    /// Length ahead of the leading wheelset's start over which the irregularities fade in
+    /// [m] (50; 0: the vehicle starts on the irregular track).
+    pub run_in: Option<ExprSrc>,
     /// Half the contact-point base used to turn cross level into a roll angle [m] (0.75).
     pub half_base: Option<ExprSrc>,
     pub loc: Location,

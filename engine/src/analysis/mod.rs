@@ -124,6 +124,11 @@ pub struct TimePlotConfig {
 pub struct AnalysisConfig {
     /// Channels whose PSD and peaks are computed (names without the unit); empty = all.
     pub channels: Vec<String>,
+    /// The first seconds of the run left out of every PSD, comfort and safety figure (the
+    /// time plots show them). A model with a track gets, by default, the time until its last
+    /// wheelset is past the track's run-in; otherwise 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run_in_s: Option<f64>,
     pub psd: WelchConfig,
     /// Low-pass cut-off applied before the PSD [Hz] (`None`: no filter). Default 10 Hz.
     pub lowpass_hz: Option<f64>,
@@ -159,6 +164,7 @@ impl Default for AnalysisConfig {
     fn default() -> Self {
         Self {
             channels: Vec::new(),
+            run_in_s: None,
             psd: WelchConfig::default(),
             lowpass_hz: Some(10.0),
             lowpass_order: 4,
@@ -409,11 +415,60 @@ pub struct AnalysisResults {
     pub notes: Vec<String>,
 }
 
-/// Run the configured analyses on a set of channels.
+impl Channels {
+    /// The samples from `skip` seconds after the first one on (`None` when fewer than two
+    /// would be left).
+    pub fn after(&self, skip: f64) -> Option<Channels> {
+        let t0 = self.time[0] + skip;
+        // a sample within a thousandth of a step of the cut belongs to the kept part
+        let eps = 1e-3 * (self.time[1] - self.time[0]);
+        let k = self.time.partition_point(|&t| t < t0 - eps);
+        if self.time.len() - k < 2 {
+            return None;
+        }
+        Some(Channels {
+            path: self.path.clone(),
+            time: self.time[k..].to_vec(),
+            names: self.names.clone(),
+            units: self.units.clone(),
+            data: self.data.iter().map(|d| d[k..].to_vec()).collect(),
+        })
+    }
+}
+
+/// Run the configured analyses on a set of channels, from the configured run-in on.
 pub fn analyze(ch: &Channels, cfg: &AnalysisConfig) -> Result<AnalysisResults, Error> {
+    let mut notes = Vec::new();
+    let run_in = cfg.run_in_s.unwrap_or(0.0);
+    if !(run_in >= 0.0 && run_in.is_finite()) {
+        return Err(Error::input(
+            Location::None,
+            format!("analysis: run_in_s must be a non-negative time in s (found {run_in})"),
+        ));
+    }
+    let trimmed;
+    let ch = if run_in > 0.0 {
+        let record = ch.time[ch.time.len() - 1] - ch.time[0];
+        trimmed = ch.after(run_in).ok_or_else(|| {
+            Error::input(
+                Location::file(&ch.path),
+                format!(
+                    "the analysis leaves out the first {run_in:.2} s (run_in_s: the track's \
+                     run-in by default), which is the whole record of {record:.2} s: run longer, \
+                     or set analysis: {{run_in_s: 0}}"
+                ),
+            )
+        })?;
+        notes.push(format!(
+            "the first {run_in:.2} s (the run-in) are left out of the spectra, comfort and \
+             safety figures"
+        ));
+        &trimmed
+    } else {
+        ch
+    };
     let fs = ch.fs();
     let duration_s = ch.time[ch.time.len() - 1] - ch.time[0];
-    let mut notes = Vec::new();
     let selected: Vec<String> = if cfg.channels.is_empty() {
         ch.names.clone()
     } else {

@@ -14,6 +14,7 @@
 
 mod elements;
 pub mod flatten;
+mod plausibility;
 pub mod scope;
 mod track;
 
@@ -22,7 +23,7 @@ use std::collections::HashMap;
 use nalgebra::{DMatrix, Matrix3};
 use solvers::{Method, SparsityPattern};
 
-use crate::diag::{Error, Location};
+use crate::diag::{Diagnostic, Error, Location};
 use crate::expr::{Graph, NodeId, Tape};
 use crate::mechanics::elements::Emitted;
 use crate::mechanics::track_input::TrackNodes;
@@ -127,6 +128,12 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
             bodies[b.index()].spin = spin;
         }
     }
+    let rolled: std::collections::HashSet<usize> = built
+        .iter()
+        .filter_map(|el| el.spins_body())
+        .map(|(b, _)| b.index())
+        .collect();
+    let mut warnings = plausibility::body_warnings(&bodies, &flat_bodies, &rolled);
     let mut asm = Assembly::new(&mut g, &motion, 2 * ndof, track);
     // gravity along −z, and the gyroscopic moments of spinning bodies (NOTATION.md):
     // M_roll += I_yy Ω ψ̇, M_yaw −= I_yy Ω φ̇; applied first, so that elements which balance
@@ -158,6 +165,8 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
         .into_iter()
         .map(|e| e.expect("every element emitted"))
         .collect();
+    // every point that reads the track is placed: the run-in starts at the leading one
+    let run_in_passed_s = asm.track().finish();
     let (q, internal) = asm.finish();
     let nstates = 2 * ndof + internal.len();
 
@@ -341,11 +350,32 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
                     ));
                 }
             }
-            Some(a.value.clone())
+            let mut cfg = a.value.clone();
+            // by default the analyses leave out the time until the last wheelset is past the
+            // track's run-in (the start transient, and irregularities not yet at full size)
+            if cfg.run_in_s.is_none() {
+                cfg.run_in_s = Some(run_in_passed_s.unwrap_or(0.0));
+            }
+            Some(cfg)
         }
     };
 
+    // every expression is lowered: what no one used is unused (and must still be valid)
+    for p in scopes.unused_globals()? {
+        if p.name.value == flatten::SPEED {
+            continue;
+        }
+        warnings.push(Diagnostic::new(
+            p.name.loc.clone(),
+            format!(
+                "parameter '{}' is defined but not used by any expression",
+                p.name.value
+            ),
+        ));
+    }
+
     Ok(Model {
+        warnings,
         name: spec.name.value.clone(),
         path: spec.path.clone(),
         description: spec.description.clone(),

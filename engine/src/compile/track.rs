@@ -4,12 +4,12 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use crate::diag::{Error, Location};
+use crate::diag::Error;
 use crate::expr::Graph;
 use crate::mechanics::track_input::TrackNodes;
 use crate::spec::{Spec, TrackSourceSpec};
 use crate::track::filter::WavelengthBand;
-use crate::track::rails::{RailOptions, TrackSource};
+use crate::track::rails::{RailOptions, RunIn, TrackSource};
 use crate::track::spectra::{SPECTRUM_NAMES, Spectrum, TableSpectrum};
 use crate::track::synthesis::SynthesisOptions;
 
@@ -26,6 +26,13 @@ pub(super) fn build(
     let Some(t) = &spec.track else {
         return Ok(TrackNodes::perfect(speed));
     };
+    // the rails are read at s = s0 + V t: a vehicle at rest would sit on one spot of them
+    if !(speed > 0.0 && speed.is_finite()) {
+        return Err(Error::input(
+            t.loc.clone(),
+            format!("a track needs a positive running speed (`speed:` is {speed} m/s)"),
+        ));
+    }
     let root = scopes.root();
     let path = |p: &str| {
         let p = Path::new(p);
@@ -126,12 +133,27 @@ pub(super) fn build(
             v
         }
     };
-    let _ = Location::None;
+    let run_in = match &t.run_in {
+        None => RunIn::DEFAULT_LENGTH,
+        Some(e) => {
+            let v = scopes.eval(root, e)?;
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(Error::input(
+                    e.loc.clone(),
+                    format!(
+                        "run_in must be a non-negative length in m (found {v}; 0 starts on the irregular track)"
+                    ),
+                ));
+            }
+            v
+        }
+    };
     Ok(TrackNodes::new(
         g,
         &Arc::new(rails),
         start,
         speed,
         half_base,
+        run_in,
     ))
 }

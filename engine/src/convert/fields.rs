@@ -254,6 +254,7 @@ pub(super) fn track_fields(spec: &Spec) -> Option<Vec<(&'static str, Field)>> {
     }
     ex("start", &t.start, &mut f);
     ex("taper", &t.taper, &mut f);
+    ex("run_in", &t.run_in, &mut f);
     ex("half_base", &t.half_base, &mut f);
     Some(f)
 }

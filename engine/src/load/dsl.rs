@@ -54,6 +54,7 @@ const TRACK_KEYS: &[&str] = &[
     "band",
     "start",
     "taper",
+    "run_in",
     "half_base",
 ];
 
@@ -1180,6 +1181,7 @@ impl Lower {
             source,
             start: ex("start")?,
             taper: ex("taper")?,
+            run_in: ex("run_in")?,
             half_base: ex("half_base")?,
             loc,
         })

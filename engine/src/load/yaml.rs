@@ -432,6 +432,8 @@ struct RawTrack {
     #[serde(default)]
     taper: Option<SExpr>,
     #[serde(default)]
+    run_in: Option<SExpr>,
+    #[serde(default)]
     half_base: Option<SExpr>,
 }
 
@@ -1094,6 +1096,7 @@ impl Ctx {
             source,
             start: ex(&r.start),
             taper: ex(&r.taper),
+            run_in: ex(&r.run_in),
             half_base: ex(&r.half_base),
             loc,
         })

@@ -11,10 +11,11 @@
 //! `φ_t = (z_L − z_R)/(2 b0)` with b0 the half contact-point base, gauge deviation
 //! `Δg = y_L − y_R`.
 
-use std::sync::Arc;
+use std::cell::Cell;
+use std::sync::{Arc, OnceLock};
 
 use crate::expr::{Graph, NodeId, TableFn, TableId, TableKind};
-use crate::track::rails::RailIrregularities;
+use crate::track::rails::{RailIrregularities, RunIn};
 
 /// Which rail coordinate a table evaluates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,12 +38,29 @@ impl RailCoord {
     }
 }
 
+/// The run-in of a track, known once every point that reads the track is placed (it starts
+/// at the leading one): set by [`TrackNodes::finish`] before the model is evaluated.
+type RunInCell = Arc<OnceLock<Option<RunIn>>>;
+
 /// One rail coordinate as a function of the distance s.
 #[derive(Debug)]
 struct RailTable {
     rails: Arc<RailIrregularities>,
     which: RailCoord,
     name: &'static str,
+    run_in: RunInCell,
+}
+
+impl RailTable {
+    #[inline]
+    fn sample(&self, s: f64) -> crate::interp::Sample {
+        let (right, vertical) = self.which.side_and_direction();
+        let p = self.rails.eval_one(s, right, vertical);
+        match self.run_in.get() {
+            Some(Some(r)) => r.apply(s, p),
+            _ => p,
+        }
+    }
 }
 
 impl TableFn for RailTable {
@@ -50,17 +68,46 @@ impl TableFn for RailTable {
         self.name
     }
     fn eval(&self, s: f64, kind: TableKind) -> f64 {
-        let (right, vertical) = self.which.side_and_direction();
-        pick(self.rails.eval_one(s, right, vertical), kind)
+        pick(self.sample(s), kind)
     }
     fn eval_kinds(&self, s: f64, kinds: &[TableKind], out: &mut [f64]) {
         // one spline evaluation gives the position and both derivatives
-        let (right, vertical) = self.which.side_and_direction();
-        let p = self.rails.eval_one(s, right, vertical);
+        let p = self.sample(s);
         for (o, k) in out.iter_mut().zip(kinds) {
             *o = pick(p, *k);
         }
     }
+}
+
+/// A rail table with its irregularity multiplied by a factor: the track of a continuation
+/// from the ideal track ([`crate::model::Model::on_scaled_track`]).
+#[derive(Debug)]
+struct ScaledRail {
+    inner: Arc<dyn TableFn>,
+    factor: f64,
+}
+
+impl TableFn for ScaledRail {
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+    fn eval(&self, s: f64, kind: TableKind) -> f64 {
+        self.factor * self.inner.eval(s, kind)
+    }
+    fn eval_kinds(&self, s: f64, kinds: &[TableKind], out: &mut [f64]) {
+        self.inner.eval_kinds(s, kinds, out);
+        for o in out {
+            *o *= self.factor;
+        }
+    }
+}
+
+/// Rail table `inner` with its values and derivatives times `factor`.
+pub fn scaled_rail(inner: &Arc<dyn TableFn>, factor: f64) -> Arc<dyn TableFn> {
+    Arc::new(ScaledRail {
+        inner: Arc::clone(inner),
+        factor,
+    })
 }
 
 fn pick(p: crate::interp::Sample, kind: TableKind) -> f64 {
@@ -105,6 +152,11 @@ pub fn ideal_rail(name: &str) -> Arc<dyn TableFn> {
 #[derive(Debug, Clone)]
 pub struct TrackNodes {
     tables: Option<[TableId; 4]>,
+    /// Length of the run-in [m] (0: none) and the cell its start goes into.
+    run_in_length: f64,
+    run_in: RunInCell,
+    /// The smallest and largest x of the points placed on the track so far [m].
+    reach: Cell<Option<(f64, f64)>>,
     /// Distance of the track-frame origin at t = 0 [m].
     pub start: f64,
     /// Running speed [m/s].
@@ -132,25 +184,32 @@ impl TrackNodes {
     pub fn perfect(speed: f64) -> Self {
         Self {
             tables: None,
+            run_in_length: 0.0,
+            run_in: Arc::new(OnceLock::new()),
+            reach: Cell::new(None),
             start: 0.0,
             speed,
             half_base: 0.75,
         }
     }
 
-    /// Register the rails of a track in `g`.
+    /// Register the rails of a track in `g`, with a run-in of `run_in_length` [m] ahead of
+    /// the leading point (0: none).
     pub fn new(
         g: &mut Graph,
         rails: &Arc<RailIrregularities>,
         start: f64,
         speed: f64,
         half_base: f64,
+        run_in_length: f64,
     ) -> Self {
+        let run_in: RunInCell = Arc::new(OnceLock::new());
         let mut reg = |which, name| {
             g.add_table(Arc::new(RailTable {
                 rails: Arc::clone(rails),
                 which,
                 name,
+                run_in: Arc::clone(&run_in),
             }))
         };
         let tables = [
@@ -161,10 +220,30 @@ impl TrackNodes {
         ];
         Self {
             tables: Some(tables),
+            run_in_length,
+            run_in,
+            reach: Cell::new(None),
             start,
             speed,
             half_base,
         }
+    }
+
+    /// Fix the run-in once every point that reads the track is placed: it starts at the
+    /// leading point's distance at t = 0, so that all of them start on the ideal track.
+    /// Returns the time [s] until the last point has passed it (`None`: no run-in).
+    pub fn finish(&self) -> Option<f64> {
+        let (lo, hi) = self.reach.get()?;
+        if self.tables.is_none() || self.run_in_length <= 0.0 {
+            let _ = self.run_in.set(None);
+            return None;
+        }
+        let r = RunIn {
+            begin: self.start + hi,
+            length: self.run_in_length,
+        };
+        let _ = self.run_in.set(Some(r));
+        Some((hi - lo + self.run_in_length) / self.speed)
     }
 
     pub fn is_perfect(&self) -> bool {
@@ -178,6 +257,10 @@ impl TrackNodes {
 
     /// The track under a point at nominal longitudinal position `x` [m].
     pub fn at(&self, g: &mut Graph, x: f64) -> TrackAt {
+        self.reach.set(Some(match self.reach.get() {
+            None => (x, x),
+            Some((lo, hi)) => (lo.min(x), hi.max(x)),
+        }));
         let zero = g.zero();
         let Some(t) = self.tables else {
             return TrackAt {

@@ -301,6 +301,57 @@ impl TrackSource {
     }
 }
 
+/// The run-in: the irregularities faded in over a length ahead of where the vehicle starts,
+/// so that every wheelset starts on the ideal track and the static equilibrium there is the
+/// start state. The factor is the quintic smoothstep of the record tapers, zero up to
+/// `begin` and one from `begin + length`: it is C2, as the prescribed vertical coordinates
+/// need (their accelerations are second derivatives of the input; a raised cosine would put
+/// a jump of π²/(2L²) times the irregularity into them at both ends).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunIn {
+    /// Distance where the fade-in starts \[m\].
+    pub begin: f64,
+    /// Length of the fade-in \[m\] (0: none).
+    pub length: f64,
+}
+
+impl RunIn {
+    /// The default run-in length \[m\]: a few wavelengths of the D1 band (3–25 m, EN 13848-1)
+    /// and about 1.5 s at 120 km/h, short against a measured section of a kilometre or more.
+    pub const DEFAULT_LENGTH: f64 = 50.0;
+
+    /// The factor and its derivatives with respect to s at `s`.
+    #[inline]
+    pub fn window(&self, s: f64) -> Sample {
+        if s >= self.begin + self.length {
+            return Sample {
+                value: 1.0,
+                d1: 0.0,
+                d2: 0.0,
+            };
+        }
+        if s <= self.begin {
+            return Sample::ZERO;
+        }
+        let l = self.length;
+        let t = (s - self.begin) / l;
+        Sample {
+            value: t * t * t * (10.0 - 15.0 * t + 6.0 * t * t),
+            d1: 30.0 * t * t * (1.0 - t) * (1.0 - t) / l,
+            d2: 60.0 * t * (1.0 - t) * (1.0 - 2.0 * t) / (l * l),
+        }
+    }
+
+    /// `f` (a rail coordinate at `s`) faded in: the product w·f with its derivatives.
+    #[inline]
+    pub fn apply(&self, s: f64, f: Sample) -> Sample {
+        if s >= self.begin + self.length {
+            return f;
+        }
+        times(self.window(s), f)
+    }
+}
+
 /// Product rule: (w·f), (w·f)′, (w·f)″.
 #[inline]
 fn times(w: Sample, f: Sample) -> Sample {
@@ -455,5 +506,40 @@ mod tests {
     fn a_taper_longer_than_half_the_record_is_refused() {
         let rec = TrackRecord::on_grid(0.0, 1.0, 11).with(Channel::Gauge, vec![0.0; 11]);
         assert!(RailIrregularities::from_record(&rec, &RailOptions { taper_length: 6.0 }).is_err());
+    }
+
+    #[test]
+    fn the_run_in_is_zero_before_one_after_and_c2_across_both_ends() {
+        let r = RunIn {
+            begin: 10.0,
+            length: 50.0,
+        };
+        let f = Sample {
+            value: 0.004,
+            d1: 1e-3,
+            d2: 1e-4,
+        };
+        assert_eq!(r.apply(9.0, f), Sample::ZERO);
+        assert_eq!(r.apply(10.0, f), Sample::ZERO);
+        assert_eq!(r.apply(60.0, f), f);
+        assert_eq!(r.apply(75.0, f), f);
+        // value, slope and curvature continuous at both ends (limits from inside)
+        let h = 1e-6;
+        for (s, w) in [(10.0 + h, 0.0), (60.0 - h, 1.0)] {
+            let x = r.window(s);
+            assert!((x.value - w).abs() < 1e-9, "{s}: {x:?}");
+            assert!(x.d1.abs() < 1e-9 && x.d2.abs() < 1e-6, "{s}: {x:?}");
+        }
+        // the derivatives are those of the value (central differences in the middle)
+        for s in [20.0, 35.0, 52.0] {
+            let (a, b, c) = (r.window(s - 1e-4), r.window(s), r.window(s + 1e-4));
+            assert!(((c.value - a.value) / 2e-4 - b.d1).abs() < 1e-8);
+            assert!(((c.d1 - a.d1) / 2e-4 - b.d2).abs() < 1e-8);
+        }
+        // the product rule on a faded rail coordinate
+        let p = r.apply(35.0, f);
+        let w = r.window(35.0);
+        assert!((p.value - w.value * f.value).abs() < 1e-15);
+        assert!((p.d1 - (w.d1 * f.value + w.value * f.d1)).abs() < 1e-15);
     }
 }
