@@ -156,6 +156,8 @@ pub struct RunFailure {
     /// When the simulation failed numerically with results written: the report of the
     /// partial run, or why post-processing it failed (`None` without an `analysis:` section).
     pub partial_report: Option<Result<PathBuf, Error>>,
+    /// The model's plausibility warnings, when it compiled.
+    pub warnings: Vec<crate::diag::Diagnostic>,
 }
 
 impl From<RunFailure> for Error {
@@ -207,12 +209,14 @@ impl RunOptions {
 pub fn run_model(opts: &RunOptions) -> Result<RunOutcome, RunFailure> {
     let compilations_before = crate::compile::compilations_on_this_thread();
     let mut stages = Stages::default();
+    let mut warnings = Vec::new();
     macro_rules! fail {
         ($e:expr) => {
             RunFailure {
                 error: $e,
                 stages: std::mem::take(&mut stages.0),
                 partial_report: None,
+                warnings: std::mem::take(&mut warnings),
             }
         };
     }
@@ -222,6 +226,7 @@ pub fn run_model(opts: &RunOptions) -> Result<RunOutcome, RunFailure> {
     let model = stages
         .time(Stage::Compile, || crate::compile::compile(&spec))
         .map_err(|e| fail!(e))?;
+    warnings.clone_from(&model.warnings);
     drop(spec);
     let out_dir = opts
         .out_dir
@@ -249,6 +254,7 @@ pub fn run_model(opts: &RunOptions) -> Result<RunOutcome, RunFailure> {
                 error: e,
                 stages: stages.0,
                 partial_report,
+                warnings,
             });
         }
         Err(e) => return Err(fail!(e)),

@@ -18,7 +18,18 @@ pub struct CheckArgs {
 pub fn check(a: &CheckArgs) -> Result<(), Error> {
     let m = engine::pipeline::load_model(&a.model, &a.set)?;
     print!("{}", engine::describe::check_text(&m));
+    print_warnings(&m.warnings);
     Ok(())
+}
+
+/// Plausibility warnings on stderr, `file:line:col: warning: message`.
+fn print_warnings(warnings: &[engine::diag::Diagnostic]) {
+    for w in warnings {
+        match w.location.prefix() {
+            Some(p) => eprintln!("{p}: warning: {}", w.message),
+            None => eprintln!("warning: {}", w.message),
+        }
+    }
 }
 
 #[derive(Args, Debug)]
@@ -77,6 +88,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
     let o = match engine::pipeline::run_model(&opts) {
         Ok(o) => o,
         Err(f) => {
+            print_warnings(&f.warnings);
             match &f.partial_report {
                 Some(Ok(report)) if !a.quiet => {
                     eprintln!("report of the partial run: {}", report.display());
@@ -87,6 +99,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
             return Err(f.error);
         }
     };
+    print_warnings(&o.model.warnings);
     if a.quiet {
         return Ok(());
     }

@@ -174,6 +174,27 @@ impl Scopes {
         }
     }
 
+    /// The global parameters no expression has used so far, each evaluated once more so that
+    /// a broken definition is an error even where nothing refers to it.
+    pub fn unused_globals(&self) -> Result<Vec<ParamSpec>, Error> {
+        let root = self.root();
+        let unused: Vec<ParamSpec> = self.scopes[root.0]
+            .params
+            .iter()
+            .filter(|e| {
+                !self
+                    .values
+                    .borrow()
+                    .contains_key(&(root.0, e.spec.name.value.clone()))
+            })
+            .map(|e| e.spec.clone())
+            .collect();
+        for p in &unused {
+            self.param(root, &p.name.value)?;
+        }
+        Ok(unused)
+    }
+
     /// Evaluate a constant expression (numbers and parameters) in `scope`.
     pub fn eval(&self, scope: ScopeId, src: &ExprSrc) -> Result<f64, Error> {
         let mut g = Graph::new();
