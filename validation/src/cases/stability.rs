@@ -1,18 +1,63 @@
 //! Linear stability of coned wheelsets: kinematic wavelength and linear critical speed.
 //!
 //! - `stability.klingel.modes`: `models/examples/klingel_wheelset.yaml` (cones λ = 0.05 on
-//!   54E1 1:20, creep coefficients ×1000, no suspension), linearised by `engine::stability`
-//!   at 10 and 40 m/s, and the same wheelset with cones of λ = 0.01 and 0.005: the wavelength
-//!   V/f of its kinematic mode against Klingel's L = 2π√(r0·b/λe) (Klingel 1883; Wickens 2003
-//!   §2; docs/sources.md \[Klingel 1883\]), within 1 %, where that formula is a 1 %
-//!   reference (its neglected roll-rate term √κ − 1 ≤ 0.5 %, i.e. the two low conicities);
-//!   at every conicity against the same kinematics with the roll rate kept, 2π√(κ r0 b/λe);
-//!   at 40 m/s on the same wheelset without the inertial load transfer Klingel's kinematics
-//!   leave out (mass ÷10 with gravity ×10, spin inertia ÷10⁵; the full wheelset's growth of
-//!   the wavelength with V² is reported beside it). b (half the contact-point distance), r0
-//!   and the effective conicity λe = ½ dΔr/dy at y = 0 are read from the contact table of the
-//!   same profiles (geometry validated by `conicity.*`); the note gives λe beside the
-//!   nominal λ.
+//!   54E1 1:20, no suspension, every creep coefficient ×1000 because Klingel's kinematics are
+//!   the limit of infinite creep coefficients), linearised by `engine::stability` at 10 and
+//!   40 m/s, and the same wheelset with cones of λ = 0.01 and 0.005. Two references for the
+//!   kinematic mode:
+//!   - Klingel's L = 2π√(r0·b/λe) (Klingel 1883; Wickens 2003 §2; docs/sources.md
+//!     \[Klingel 1883\]) and the same kinematics with the axle's roll rate kept,
+//!     2π√(κ r0 b/λe) (`roll_rate_factor`), within 1 %, wherever they are 1 % references:
+//!     where what they leave out — the roll rate, and the inertia, gyroscopic and
+//!     load-transfer terms that grow as V² — moves the linear model's wavelength (below) by
+//!     at most half the tolerance. The other speed–conicity pairs are in the notes, with the
+//!     engine's and the model's difference from Klingel.
+//!   - the linear model of the same free wheelset written out below, with the wheelset as
+//!     shipped: the wavelength V/f within 0.1 % and the damping ratio within 5 %, at both
+//!     speeds and every conicity.
+//!
+//!   b (half the contact-point distance), r_c (rolling radius), γ0, λe = ½ dΔr/dy, σ = dφ/dy,
+//!   κγ = ½ d(γL − γR)/dy, η = ½ d(y_cL + y_cR)/dy and the curvatures are read from the
+//!   contact table of the same profiles at y = 0 (central differences over ±0.5 mm; geometry
+//!   validated by `conicity.*`); mass, inertias, spin Ω, gravity and the creep factor from the
+//!   compiled model; Hertz's normal stiffness k_n = dN/dδ and Kalker's f11, f22, f23, f33 at
+//!   the static load N0 = m g/(2 cos γ0) from `engine::contact` (validated by `contact.*`).
+//!
+//!   **The linear free wheelset** (Wickens 2003 ch. 2–4; Kalker 1967; the element's
+//!   formulation, NOTATION.md): coordinates y, φ, ψ about the centred rest, M = diag(m, Ixx,
+//!   Izz); per wheel s = +1 left, −1 right, c0, s0 = cos, sin γ0, R0 = V/Ω,
+//!   h_t = r_c c0 + b s0, h_n = b c0 − r_c s0.
+//!   - Loads: the vertical follows the track and Σ N cos γ = m g; rolling by ε = φ − σ y
+//!     against the rails moves load between the wheels through Hertz's stiffness,
+//!     ΔN = N_L − N0 = N0 − N_R = −k_n b c0 ε + N0 ρ_K y (ρ_K = d ln K_H/dy of the left
+//!     wheel's Hertz constant at the rigid pose).
+//!   - Creepages (first order): ξx = ξx0 − s(λe y/R0 + b ψ̇/V) with ξx0 = 1 − r_c/R0 (the
+//!     spin's V/Ω against the table's radius); ξy = (c0 ẏ + h_t φ̇)/V − (r_c/R0) c0 ψ (the
+//!     roll rate moves the contact point); spin ω = −s s0/R0 + c0[ψ̇/V + (φ − κγ y)/R0].
+//!   - Kalker's linear law at each wheel's load, with the model's factor on f: Fx = −f11 ξx,
+//!     Fy = −f22 ξy − f23 ω, Mz = f23 ξy − f33 ω, and f_jk → f_jk(1 + s μ_jk),
+//!     μ_jk = ρ_jk y + p_jk ΔN/N0 (p = 2/3, 2/3, 1, 4/3: a, b ∝ N^{1/3}; ρ_jk the curvatures'
+//!     share). The changes multiply the static forces Fx0 = −f11 ξx0, Fy0 = s f23 s0/R0,
+//!     Mz0 = s f33 s0/R0: δFy = −f22 δξy − f23 δω + f23 (s0/R0) μ23,
+//!     δMz = f23 δξy − f33 δω + f33 (s0/R0) μ33 (both wheels), δFx_L = −f11 δξx_L + Fx0 μ11.
+//!   - The rail's force Fx x̂ + Fy t + N n (t = (0, cos γ, s sin γ), n = (0, −s sin γ, cos γ))
+//!     at (0, l, −r) from the centre, with fz0 = N0 c0 + f23 s0²/R0 and
+//!     T0 = s0 (f23 c0/R0 − N0) the static vertical and (±) lateral force per wheel:
+//!
+//!     m ÿ = 2 c0 δFy − 2 s0 ΔN − 2 κγ fz0 y (the last the gravitational stiffness);
+//!
+//!     Ixx φ̈ = 2 h_t δFy + 2 h_n ΔN + 2[fz0 (η − 1 − r_c κγ) + T0 (b κγ + λe)] y − 2 b T0 φ
+//!     + Iyy Ω ψ̇;
+//!
+//!     Izz ψ̈ = 2 c0 δMz − 2 b δFx_L − 2[f33 s0² κγ/R0 + (η − 1) Fx0] y − Iyy Ω φ̇.
+//!
+//!   C and K are the negated coefficients of these forms (`wickens_matrices`); the eigenvalues
+//!   of M s² + C s + K come from nalgebra's Schur form, independent of the engine's assembly,
+//!   Jacobian and eigen-solver. What the model shows: at speed the wheelset's lateral inertia
+//!   force and gyroscopic moment, carried by the creep forces at rail level, roll it against
+//!   its contacts (ε); the load transfer scales the static spin creep forces ±f23 s0/R0,
+//!   which grow with the creep factor, so the effective lateral creep stiffness stays finite
+//!   however large the coefficients, and the wavelength grows about as V² beyond Klingel's.
 //! - `stability.klingel.run` (slow): the same wheelset released from 2 mm and integrated; the
 //!   wavelength from the zero crossings of its lateral displacement.
 //! - `stability.critical_speed.suspended_wheelset`: `models/examples/
@@ -37,6 +82,7 @@ use engine::diag::Error;
 use engine::simulate::{sample, start_state};
 use engine::spec::{ElementKindSpec, Spec};
 use engine::stability::{linearise, modes_of, spec_at_speed, speed_scan};
+use nalgebra::{Complex, Matrix3, Matrix6, Vector3};
 use solvers::{Method, Settings};
 
 use crate::case::{Case, Check, Outcome, Tolerance};
@@ -51,6 +97,19 @@ const SUSPENDED_MODEL: &str = "models/examples/suspended_wheelset_conical.yaml";
 const LAMBDA: f64 = 0.05;
 /// The kinematic wavelength within 1 %.
 const KLINGEL_TOLERANCE: f64 = 0.01;
+/// The speeds of the modal checks [m/s].
+const MODEL_SPEEDS: [f64; 2] = [10.0, 40.0];
+/// The engine's kinematic wavelength against the linear wheelset model within 0.1 %: both
+/// linearise the same equations at the same point, the model's inputs differ from the
+/// engine's only by the derivatives of the contact table (central differences over ±0.5 mm
+/// against the element's PCHIP over its 0.1 mm grid, both second-order accurate on these
+/// smooth cone-on-crown tables), and 0.1 % is a tenth of the 0.7–1.3 % that the inertia and
+/// gyroscopic terms add between 10 and 40 m/s, so a model without them is outside it.
+const MODEL_WAVELENGTH_TOLERANCE: f64 = 1e-3;
+/// The damping ratio against the model within 5 %: ζ (10⁻⁴…10⁻³) is the residue of creep
+/// terms some 10³ times larger, so the 10⁻⁶-relative differences of the inputs can move it
+/// by about 1 %; a sign error of the gyroscopic or load-transfer terms moves it by far more.
+const MODEL_DAMPING_TOLERANCE: f64 = 0.05;
 const R0: f64 = 0.445;
 const M_W: f64 = 2000.0;
 const I_WY: f64 = 84.0;
@@ -87,6 +146,11 @@ struct Geometry {
     /// Relative curvatures A (rolling) and B (lateral) at the contact [1/m].
     a_curv: f64,
     b_curv: f64,
+    /// ½ d(y_c,L + y_c,R)/dy: how far the contact points move with the wheelset.
+    eta: f64,
+    /// The left wheel's relative curvatures [A, B] at y = −h, 0, +h, and h [m].
+    curv_left: [[f64; 2]; 3],
+    h: f64,
 }
 
 /// The contact table of cones `lambda` on 54E1 1:20 (as both models), with central differences
@@ -122,6 +186,14 @@ fn geometry(lambda: f64) -> Result<Geometry, Error> {
         a_curv: 0.5 * l.curvature_rolling[1],
         // the element's floor on B (engine::contact::element::B_MIN) is far below this
         b_curv: 0.5 * (l.curvature_wheel[1] + l.curvature_rail[1]),
+        eta: 0.5 * (d(&l.y_track) + d(&r.y_track)),
+        curv_left: std::array::from_fn(|k| {
+            [
+                0.5 * l.curvature_rolling[k],
+                0.5 * (l.curvature_wheel[k] + l.curvature_rail[k]),
+            ]
+        }),
+        h,
     })
 }
 
@@ -150,20 +222,6 @@ fn klingel_spec(lambda: f64) -> Result<Spec, Error> {
     Ok(spec)
 }
 
-/// The same wheelset without the inertial load transfer Klingel's kinematics leave out: mass
-/// ÷10 with gravity ×10 (the wheel loads, and with them the creep coefficients, unchanged) and
-/// spin inertia ÷10⁵ (no gyroscopic roll moment).
-fn inertia_free(spec: &Spec) -> Result<Spec, Error> {
-    let mut s = spec.clone();
-    s.set_parameter("m_w", &format!("{}", M_W / 10.0))?;
-    s.set_parameter("Iwy", &format!("{}", I_WY * 1e-5))?;
-    s.gravity = Some(engine::spec::ExprSrc {
-        text: format!("{}", G * 10.0),
-        loc: engine::diag::Location::None,
-    });
-    Ok(s)
-}
-
 /// The least-damped oscillatory mode's wavelength V/f [m] and damping ratio at `v`.
 fn kinematic_wavelength(spec: &Spec, v: f64) -> Result<(f64, f64), Error> {
     let model = engine::compile::compile(&spec_at_speed(spec, v))?;
@@ -173,95 +231,318 @@ fn kinematic_wavelength(spec: &Spec, v: f64) -> Result<(f64, f64), Error> {
     Ok((v / m.damped_frequency_hz, m.damping_ratio))
 }
 
+/// The free wheelset's parameters as the compiled model has them at one speed: mass [kg],
+/// inertias [kg m²], spin Ω [rad/s], speed [m/s], gravity [m/s²], and the factor on Kalker's
+/// coefficients (the element's `creep_scale`).
+#[derive(Debug, Clone, Copy)]
+struct FreeWheelset {
+    mass: f64,
+    ixx: f64,
+    iyy: f64,
+    izz: f64,
+    omega: f64,
+    speed: f64,
+    gravity: f64,
+    creep_scale: f64,
+}
+
+/// A number in the model file: a literal, or a parameter holding one.
+fn spec_number(spec: &Spec, text: &str) -> Result<f64, Error> {
+    let t = text.trim();
+    let t = spec
+        .parameters
+        .iter()
+        .find(|p| p.name.value == t)
+        .map_or(t, |p| p.value.text.trim());
+    t.parse()
+        .map_err(|_| numerical(format!("'{text}' is not a number in the model")))
+}
+
+fn free_wheelset(spec: &Spec, v: f64) -> Result<FreeWheelset, Error> {
+    let model = engine::compile::compile(&spec_at_speed(spec, v))?;
+    let ws = model
+        .bodies
+        .iter()
+        .find(|b| b.name == "ws")
+        .ok_or_else(|| numerical("no body ws"))?;
+    let creep_scale = spec
+        .elements
+        .iter()
+        .find_map(|e| match &e.kind {
+            ElementKindSpec::WheelRail(w) => Some(w.creep_scale.as_ref()),
+            _ => None,
+        })
+        .ok_or_else(|| numerical("no wheel_rail element"))?
+        .map_or(Ok(1.0), |e| spec_number(spec, &e.text))?;
+    Ok(FreeWheelset {
+        mass: ws.mass,
+        ixx: ws.inertia[0][0],
+        iyy: ws.inertia[1][1],
+        izz: ws.inertia[2][2],
+        omega: ws.spin,
+        speed: model.speed,
+        gravity: model.gravity,
+        creep_scale,
+    })
+}
+
+/// A linear form in the coordinates and rates (y, φ, ψ, ẏ, φ̇, ψ̇).
+#[derive(Debug, Clone, Copy, Default)]
+struct Lin([f64; 6]);
+
+const Y: usize = 0;
+const PHI: usize = 1;
+const PSI: usize = 2;
+const Y_DOT: usize = 3;
+const PHI_DOT: usize = 4;
+const PSI_DOT: usize = 5;
+
+impl Lin {
+    fn of(k: usize, c: f64) -> Self {
+        let mut l = Self::default();
+        l.0[k] = c;
+        l
+    }
+}
+
+impl std::ops::Add for Lin {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self(std::array::from_fn(|k| self.0[k] + o.0[k]))
+    }
+}
+
+impl std::ops::Mul<f64> for Lin {
+    type Output = Self;
+    fn mul(self, c: f64) -> Self {
+        Self(self.0.map(|x| x * c))
+    }
+}
+
+/// The contact of one wheel at rest on the centred wheelset: Kalker's f11, f22 [N],
+/// f23 [N m], f33 [N m²] at the static load (×`creep_scale`), the normal stiffness dN/dδ
+/// [N/m], and the log-derivatives along y at that load of the left wheel's Hertz constant
+/// K_H (N = K_H δ^{3/2}) and of its four coefficients [1/m] (the curvatures change with y).
+struct WheelContact {
+    f: [f64; 4],
+    k_n: f64,
+    rho_k: f64,
+    rho_f: [f64; 4],
+}
+
+fn wheel_contact(g: &Geometry, n0: f64, creep_scale: f64) -> Result<WheelContact, Error> {
+    let mat = Material::steel();
+    let at = |k: usize| -> Result<(f64, [f64; 4], f64), Error> {
+        let [a, b] = g.curv_left[k];
+        let shape = HertzTable::global().shape(a, b).map_err(numerical)?;
+        let hz = shape.contact(n0, &mat);
+        let c = KalkerTable::new(mat.poisson).creep_coefficients(hz.a, hz.b, mat.shear);
+        Ok((
+            shape.hertz_constant(&mat),
+            [c.f11, c.f22, c.f23, c.f33],
+            hz.stiffness,
+        ))
+    };
+    let (k_lo, f_lo, _) = at(0)?;
+    let (_, f0, k_n) = at(1)?;
+    let (k_hi, f_hi, _) = at(2)?;
+    let dlog = |lo: f64, hi: f64| (hi / lo).ln() / (2.0 * g.h);
+    Ok(WheelContact {
+        f: f0.map(|x| x * creep_scale),
+        k_n,
+        rho_k: dlog(k_lo, k_hi),
+        rho_f: std::array::from_fn(|j| dlog(f_lo[j], f_hi[j])),
+    })
+}
+
+/// Exponents of Kalker's coefficients on the normal load at a fixed Hertz shape (a, b ∝ N^{1/3};
+/// f11, f22 ∝ ab, f23 ∝ (ab)^{3/2}, f33 ∝ (ab)²).
+const LOAD_EXPONENTS: [f64; 4] = [2.0 / 3.0, 2.0 / 3.0, 1.0, 4.0 / 3.0];
+
+/// Mass, damping and stiffness matrices of the free wheelset's lateral y, roll φ and yaw ψ at
+/// the centred position, M q̈ + C q̇ + K q = 0 (the equations in the module documentation).
+fn wickens_matrices(
+    g: &Geometry,
+    w: &FreeWheelset,
+    wc: &WheelContact,
+) -> (Matrix3<f64>, Matrix3<f64>, Matrix3<f64>) {
+    let (c0, s0) = (g.gamma0.cos(), g.gamma0.sin());
+    let (v, r_nom) = (w.speed, w.speed / w.omega);
+    let n0 = static_load(g, w);
+    let [f11, f22, f23, f33] = wc.f;
+    let h_t = g.r0 * c0 + g.b * s0;
+    let h_n = g.b * c0 - g.r0 * s0;
+    // load transfer ΔN = N_L − N0 from the roll against the rails, ε = φ − σ y, and from
+    // the Hertz constants' change with y at the rigid pose
+    let dn =
+        Lin::of(Y, n0 * wc.rho_k + wc.k_n * g.b * c0 * g.sigma) + Lin::of(PHI, -wc.k_n * g.b * c0);
+    // relative change of the left wheel's coefficient j (the right's is its negative)
+    let mu = |j: usize| Lin::of(Y, wc.rho_f[j]) + dn * (LOAD_EXPONENTS[j] / n0);
+    // creepages, the same on both wheels (ξx: the left wheel's, the right's its negative)
+    let xi_y =
+        Lin::of(Y_DOT, c0 / v) + Lin::of(PHI_DOT, h_t / v) + Lin::of(PSI, -c0 * g.r0 / r_nom);
+    let spin = Lin::of(PSI_DOT, c0 / v)
+        + Lin::of(PHI, c0 / r_nom)
+        + Lin::of(Y, -c0 * g.kappa_gamma / r_nom);
+    let xi_x = Lin::of(Y, -g.lambda_e / r_nom) + Lin::of(PSI_DOT, -g.b / v);
+    // static longitudinal creep force: the table's rolling radius against the spin's V/Ω
+    let fx0 = -f11 * (1.0 - g.r0 / r_nom);
+    // creep-force changes (lateral, spin moment: both wheels; longitudinal: the left wheel)
+    let fy = xi_y * (-f22) + spin * (-f23) + mu(2) * (f23 * s0 / r_nom);
+    let mz = xi_y * f23 + spin * (-f33) + mu(3) * (f33 * s0 / r_nom);
+    let fx = xi_x * (-f11) + mu(0) * fx0;
+    // static vertical and lateral force per wheel along the track axes (lateral ± on L/R)
+    let fz0 = n0 * c0 + f23 * s0 * s0 / r_nom;
+    let t0 = s0 * (f23 * c0 / r_nom - n0);
+    let q_y = fy * (2.0 * c0) + Lin::of(Y, -2.0 * g.kappa_gamma * fz0) + dn * (-2.0 * s0);
+    let q_phi = fy * (2.0 * h_t)
+        + dn * (2.0 * h_n)
+        + Lin::of(
+            Y,
+            2.0 * fz0 * (g.eta - 1.0 - g.r0 * g.kappa_gamma)
+                + 2.0 * t0 * (g.b * g.kappa_gamma + g.lambda_e),
+        )
+        + Lin::of(PHI, -2.0 * g.b * t0)
+        + Lin::of(PSI_DOT, w.iyy * w.omega);
+    let q_psi = mz * (2.0 * c0)
+        + Lin::of(
+            Y,
+            -2.0 * f33 * s0 * s0 * g.kappa_gamma / r_nom - 2.0 * (g.eta - 1.0) * fx0,
+        )
+        + fx * (-2.0 * g.b)
+        + Lin::of(PHI_DOT, -w.iyy * w.omega);
+    let q = [q_y, q_phi, q_psi];
+    let mass = Matrix3::from_diagonal(&Vector3::new(w.mass, w.ixx, w.izz));
+    let damping = Matrix3::from_fn(|i, j| -q[i].0[3 + j]);
+    let stiffness = Matrix3::from_fn(|i, j| -q[i].0[j]);
+    (mass, damping, stiffness)
+}
+
+/// The static load of one wheel, N0 = m g/(2 cos γ0).
+fn static_load(g: &Geometry, w: &FreeWheelset) -> f64 {
+    w.mass * w.gravity / (2.0 * g.gamma0.cos())
+}
+
+/// The eigenvalues s of M s² + C s + K from the first-order state matrix (nalgebra's real
+/// Schur form, not the engine's solver).
+fn wickens_eigenvalues(
+    g: &Geometry,
+    w: &FreeWheelset,
+    wc: &WheelContact,
+) -> Result<Vec<Complex<f64>>, Error> {
+    let (m, c, k) = wickens_matrices(g, w, wc);
+    let m_inv = m
+        .try_inverse()
+        .ok_or_else(|| numerical("singular mass matrix"))?;
+    let (mk, mc) = (-(m_inv * k), -(m_inv * c));
+    let a = Matrix6::from_fn(|i, j| match (i < 3, j < 3) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(j - 3 == i)),
+        (false, true) => mk[(i - 3, j)],
+        (false, false) => mc[(i - 3, j - 3)],
+    });
+    Ok(a.complex_eigenvalues().iter().copied().collect())
+}
+
+/// The model's least-damped oscillatory mode: wavelength V/f [m] and damping ratio.
+fn wickens_kinematic(g: &Geometry, w: &FreeWheelset) -> Result<(f64, f64), Error> {
+    let wc = wheel_contact(g, static_load(g, w), w.creep_scale)?;
+    least_damped_wavelength(&wickens_eigenvalues(g, w, &wc)?, w.speed)
+}
+
+/// The least-damped oscillatory eigenvalue's wavelength V/f [m] and damping ratio.
+fn least_damped_wavelength(eigenvalues: &[Complex<f64>], v: f64) -> Result<(f64, f64), Error> {
+    let s = eigenvalues
+        .iter()
+        .into_iter()
+        .filter(|s| s.im > 0.0)
+        .max_by(|a, b| (a.re / a.norm()).total_cmp(&(b.re / b.norm())))
+        .ok_or_else(|| numerical("the linear wheelset model has no oscillatory mode"))?;
+    Ok((2.0 * PI * v / s.im, -s.re / s.norm()))
+}
+
 fn klingel_modes() -> Result<Outcome, Error> {
     let mut checks = Vec::new();
     let mut notes = Vec::new();
-    // The shipped model (λ = 0.05) and two low conicities. Klingel's planar kinematics leave
-    // out the roll rate's share of the lateral creepage, which lengthens the wavelength by
-    // √κ − 1 ≈ 0.3 λ: his formula is a 1 % reference only where that neglected term is at most
-    // half the tolerance (λ ≲ 0.015 here); above, it is reported beside the engine, and the
-    // check is against the same kinematics with the roll rate kept.
     for lambda in [LAMBDA, 0.01, 0.005] {
         let g = geometry(lambda)?;
         let spec = klingel_spec(lambda)?;
         let kappa = roll_rate_factor(&g);
-        let (l10, z10) = kinematic_wavelength(&spec, 10.0)?;
-        let klingel = klingel_wavelength(&g);
-        let neglected = kappa.sqrt() - 1.0;
-        if neglected <= 0.5 * KLINGEL_TOLERANCE {
+        let planar = klingel_wavelength(&g);
+        let klingel = [
+            ("kinematic wavelength V/f", "Klingel", planar),
+            (
+                "V/f",
+                "Klingel with the roll rate, 2π√(κ r0 b/λe)",
+                planar * kappa.sqrt(),
+            ),
+        ];
+        for v in MODEL_SPEEDS {
+            let (l, z) = kinematic_wavelength(&spec, v)?;
+            let (l_model, z_model) = wickens_kinematic(&g, &free_wheelset(&spec, v)?)?;
+            // Klingel's kinematics are a 1 % reference where what they leave out (the roll
+            // rate, the inertia and gyroscopic terms, the load transfer), measured on the
+            // linear model, moves the wavelength by at most half the tolerance
+            for (quantity, name, reference) in klingel {
+                let left_out = l_model / reference - 1.0;
+                if left_out.abs() <= 0.5 * KLINGEL_TOLERANCE {
+                    checks.push(Check::new(
+                        format!("λ = {lambda}: {quantity} at {v} m/s vs {name}"),
+                        l,
+                        reference,
+                        Tolerance::Relative(KLINGEL_TOLERANCE),
+                        "m",
+                    ));
+                } else {
+                    notes.push(format!(
+                        "λ = {lambda}, {v} m/s: V/f = {l:.3} m against {name} {reference:.3} m \
+                         ({:+.2} %): not a check, because the terms Klingel's kinematics leave \
+                         out move the linear model's wavelength by {:+.2} % from it, more than \
+                         half the 1 % tolerance",
+                        100.0 * (l / reference - 1.0),
+                        100.0 * left_out
+                    ));
+                }
+            }
             checks.push(Check::new(
-                format!("λ = {lambda}: kinematic wavelength V/f at 10 m/s vs Klingel"),
-                l10,
-                klingel,
-                Tolerance::Relative(KLINGEL_TOLERANCE),
+                format!("λ = {lambda}: V/f at {v} m/s vs the linear wheelset model"),
+                l,
+                l_model,
+                Tolerance::Relative(MODEL_WAVELENGTH_TOLERANCE),
                 "m",
             ));
-        } else {
-            notes.push(format!(
-                "λ = {lambda}: V/f at 10 m/s = {l10:.3} m against Klingel's planar {klingel:.3} m \
-                 ({:+.2} %): not a check, because the roll-rate term Klingel neglects is \
-                 √κ − 1 = {:.2} % here, more than half the 1 % tolerance; the checks below keep it",
-                100.0 * (l10 / klingel - 1.0),
-                100.0 * neglected
+            checks.push(Check::new(
+                format!("λ = {lambda}: damping ratio at {v} m/s vs the linear wheelset model"),
+                z,
+                z_model,
+                Tolerance::Relative(MODEL_DAMPING_TOLERANCE),
+                "-",
             ));
         }
-        checks.push(
-            Check::new(
-                format!(
-                    "λ = {lambda}: V/f at 10 m/s vs Klingel with the roll rate, 2π√(κ r0 b/λe)"
-                ),
-                l10,
-                klingel * kappa.sqrt(),
-                Tolerance::Relative(KLINGEL_TOLERANCE),
-                "m",
-            )
-            .with_note(format!("ζ = {z10:.2e}")),
-        );
-        // At 40 m/s the full wheelset's wavelength is longer by an inertial effect Klingel's
-        // kinematics leave out; the check is on the same wheelset without it (see the notes).
-        let (l40, z40) = kinematic_wavelength(&spec, 40.0)?;
-        let (f10, _) = kinematic_wavelength(&inertia_free(&spec)?, 10.0)?;
-        let (f40, zf40) = kinematic_wavelength(&inertia_free(&spec)?, 40.0)?;
-        checks.push(
-            Check::new(
-                format!(
-                    "λ = {lambda}: V/f at 40 m/s, mass ÷10 at the same loads and spin inertia \
-                     ÷10⁵, vs Klingel with the roll rate"
-                ),
-                f40,
-                klingel * kappa.sqrt(),
-                Tolerance::Relative(KLINGEL_TOLERANCE),
-                "m",
-            )
-            .with_note(format!("ζ = {zf40:.2e}")),
-        );
+        // what the growth with speed comes from, on the model alone
+        let w = free_wheelset(&spec, MODEL_SPEEDS[1])?;
+        let (full, _) = wickens_kinematic(&g, &w)?;
+        let (no_gyro, _) = wickens_kinematic(&g, &FreeWheelset { iyy: 0.0, ..w })?;
+        let (creep_10, _) = wickens_kinematic(
+            &g,
+            &FreeWheelset {
+                creep_scale: 10.0,
+                ..w
+            },
+        )?;
         notes.push(format!(
-            "λ = {lambda}: the full wheelset's V/f grows from {l10:.3} m at 10 m/s to {l40:.3} m \
-             at 40 m/s ({:+.2} %, ζ = {z40:.2e}); with mass ÷10 at the same loads and spin \
-             inertia ÷10⁵ it stays at {f10:.3} m → {f40:.3} m ({:+.2} %)",
-            100.0 * (l40 / l10 - 1.0),
-            100.0 * (f40 / f10 - 1.0),
+            "λ = {lambda}: the linear model at {} m/s gives V/f = {full:.3} m ({:+.2} % from \
+             Klingel with the roll rate); without its gyroscopic terms (Iyy = 0) {no_gyro:.3} m; \
+             with the creep coefficients ×10 instead of ×{} {creep_10:.3} m",
+            MODEL_SPEEDS[1],
+            100.0 * (full / klingel[1].2 - 1.0),
+            w.creep_scale
         ));
         notes.push(geometry_note(&g, lambda, kappa));
     }
     let mut out = Outcome::from(checks);
     out.notes = notes;
-    Ok(out.with_note(
-        "why the full wheelset's wavelength grows with speed (about as V²), measured: the growth \
-         is the same with the creep coefficients ×10, ×100 or ×1000 and with Young's modulus \
-         ÷100, it is absent with the roll held (and the table without roll), and it vanishes \
-         (below 0.1 %) with the wheelset mass ÷10 and gravity ×10 (the same wheel loads, hence \
-         the same creep coefficients) and the spin inertia ÷10⁵ (≈ 80 % of it goes with the \
-         mass, 20 % with the spin inertia). So it comes from the lateral inertia force m ÿ, \
-         carried by the creep forces at rail level r0 below the axle, and the gyroscopic \
-         moment Iyy Ω ψ̇, both ∝ ω² ∝ V², which roll the wheelset against its contacts and \
-         transfer load between the wheels. The route we infer (not separately measured): the \
-         creep coefficients follow the loads and multiply creepages that are not zero at rest \
-         (the spin of the coned treads, ±sin γ/r0), so the transfer changes creep forces in \
-         proportion to the coefficients themselves and does not vanish as they grow. \
-         Klingel's kinematics carry no loads; the 40 m/s checks are on the wheelset with the \
-         effect removed, as above",
-    ))
+    Ok(out)
 }
 
 fn geometry_note(g: &Geometry, lambda: f64, kappa: f64) -> String {
@@ -505,7 +786,7 @@ pub fn cases() -> Vec<Case> {
         Case::new(
             "stability.klingel.modes",
             "Coned wheelset, creep ×1000, no suspension: kinematic wavelength from the linearised modes",
-            "Klingel 1883: L = 2π√(r0 b/λ) (Wickens 2003 §2; docs/sources.md [Klingel 1883])",
+            "Klingel 1883: L = 2π√(r0 b/λ) (Wickens 2003 §2; docs/sources.md [Klingel 1883]); the hand-derived linear free wheelset with roll, inertia, gyroscopic and load-transfer terms (Wickens 2003 ch. 2–4)",
             klingel_modes,
         ),
         Case::new(
@@ -538,5 +819,46 @@ mod tests {
         let (vc, f) = hurwitz_critical_speed(family).unwrap();
         assert!((vc - 10.0).abs() < 1e-9, "{vc}");
         assert!((f - 2.0 / (2.0 * PI)).abs() < 1e-6, "{f}");
+    }
+
+    /// The linear wheelset model in Klingel's limit: level treads (γ0 = 0, no roll with y, no
+    /// gravitational stiffness), no spin creep, rigid normal contact, a light wheelset and
+    /// large f11, f22: its kinematic mode rolls on 2π√(r0 b/λe), undamped.
+    #[test]
+    fn linear_wheelset_model_in_klingel_limit() {
+        let g = Geometry {
+            lambda_e: 0.05,
+            b: 0.75,
+            r0: 0.45,
+            gamma0: 0.0,
+            sigma: 0.0,
+            kappa_gamma: 0.0,
+            a_curv: 1.0,
+            b_curv: 1.0,
+            eta: 0.0,
+            curv_left: [[1.0; 2]; 3],
+            h: 5e-4,
+        };
+        let w = FreeWheelset {
+            mass: 20.0,
+            ixx: 10.0,
+            iyy: 0.0,
+            izz: 10.0,
+            omega: 20.0 / 0.45,
+            speed: 20.0,
+            gravity: 9.81,
+            creep_scale: 1.0,
+        };
+        let wc = WheelContact {
+            f: [1e10, 1e10, 0.0, 0.0],
+            k_n: 1e15,
+            rho_k: 0.0,
+            rho_f: [0.0; 4],
+        };
+        let (l, z) =
+            least_damped_wavelength(&wickens_eigenvalues(&g, &w, &wc).unwrap(), 20.0).unwrap();
+        let klingel = klingel_wavelength(&g);
+        assert!((l / klingel - 1.0).abs() < 1e-5, "{l} vs {klingel}");
+        assert!(z.abs() < 1e-5, "{z}");
     }
 }
