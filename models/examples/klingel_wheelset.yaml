@@ -30,7 +30,9 @@ parameters:
   # negligible. Measured, though: at higher speed the wavelength grows (λ = 0.05: V/f =
   # 16.12 m at 10 m/s, 16.25 m at 40 m/s, against 16.10 m of the kinematics), whatever the
   # factor (×10 … ×1000): the wheelset's lateral inertia and gyroscopic moment transfer load
-  # between the wheels, which Klingel's kinematics do not have — see stability.klingel.
+  # between the wheels, and the load changes the static longitudinal creep forces that the
+  # spin V/r0 leaves (the contact's rolling radius on the rail crown is 0.44492 m, not r0);
+  # Klingel's kinematics have neither — see stability.klingel.modes.
   creep_scale: 1000
 
 speed: V

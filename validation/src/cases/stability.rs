@@ -53,11 +53,17 @@
 //!
 //!   C and K are the negated coefficients of these forms (`wickens_matrices`); the eigenvalues
 //!   of M s² + C s + K come from nalgebra's Schur form, independent of the engine's assembly,
-//!   Jacobian and eigen-solver. What the model shows: at speed the wheelset's lateral inertia
-//!   force and gyroscopic moment, carried by the creep forces at rail level, roll it against
-//!   its contacts (ε); the load transfer scales the static spin creep forces ±f23 s0/R0,
-//!   which grow with the creep factor, so the effective lateral creep stiffness stays finite
-//!   however large the coefficients, and the wavelength grows about as V² beyond Klingel's.
+//!   Jacobian and eigen-solver. What the model shows (the notes give the numbers): at speed
+//!   the wheelset's lateral inertia force and gyroscopic moment, carried by the creep forces at
+//!   rail level, roll it against its contacts (ε) and move load between the wheels (ΔN ∝ V²).
+//!   The spin is held at V/r0 with the nominal r0, not the contact's rolling radius r_c, so
+//!   both wheels roll with a static longitudinal creepage ξx0 (of order 10⁻⁴ here) and force
+//!   Fx0 = −f11 ξx0; the load transfer changes it in opposite senses on the two wheels (the
+//!   μ11 Fx0 term), a yaw moment that lengthens the wavelength about as V². Relative to the
+//!   yaw creep moment 2 f11 b λe y/R0 it is ∝ ξx0 ΔN/(N0 λe y), the same at any creep factor.
+//!   With Ω = V/r_c the model's wavelength at 40 m/s is within 0.1 % of Klingel's with the
+//!   roll rate:
+//!   Klingel's kinematics have neither loads nor that creepage.
 //! - `stability.klingel.run` (slow): the same wheelset released from 2 mm and integrated; the
 //!   wavelength from the zero crossings of its lateral displacement.
 //! - `stability.critical_speed.suspended_wheelset`: `models/examples/
@@ -454,7 +460,6 @@ fn wickens_kinematic(g: &Geometry, w: &FreeWheelset) -> Result<(f64, f64), Error
 fn least_damped_wavelength(eigenvalues: &[Complex<f64>], v: f64) -> Result<(f64, f64), Error> {
     let s = eigenvalues
         .iter()
-        .into_iter()
         .filter(|s| s.im > 0.0)
         .max_by(|a, b| (a.re / a.norm()).total_cmp(&(b.re / b.norm())))
         .ok_or_else(|| numerical("the linear wheelset model has no oscillatory mode"))?;
@@ -530,13 +535,30 @@ fn klingel_modes() -> Result<Outcome, Error> {
                 ..w
             },
         )?;
+        let (free_rolling, _) = wickens_kinematic(
+            &g,
+            &FreeWheelset {
+                omega: w.speed / g.r0,
+                ..w
+            },
+        )?;
+        let xi_x0 = 1.0 - g.r0 * w.omega / w.speed;
+        let f11 = wheel_contact(&g, static_load(&g, &w), w.creep_scale)?.f[0];
         notes.push(format!(
             "λ = {lambda}: the linear model at {} m/s gives V/f = {full:.3} m ({:+.2} % from \
              Klingel with the roll rate); without its gyroscopic terms (Iyy = 0) {no_gyro:.3} m; \
-             with the creep coefficients ×10 instead of ×{} {creep_10:.3} m",
+             with the creep coefficients ×10 instead of ×{} {creep_10:.3} m; with the spin \
+             matched to the table's rolling radius (Ω = V/r_c instead of V/r0) {free_rolling:.3} m. \
+             The model's spin V/r0 leaves a static longitudinal creepage ξx0 = 1 − r_c Ω/V = \
+             {xi_x0:.3e} on both wheels (a creep force f11 ξx0 = {:.0} kN per wheel at the \
+             ×{} coefficients); the load moved between the wheels by the inertial and \
+             gyroscopic roll moments changes that force (f11 ∝ N^(2/3)) in opposite senses on \
+             the two wheels, a yaw moment that lengthens the wavelength",
             MODEL_SPEEDS[1],
             100.0 * (full / klingel[1].2 - 1.0),
-            w.creep_scale
+            w.creep_scale,
+            f11 * xi_x0 * 1e-3,
+            w.creep_scale,
         ));
         notes.push(geometry_note(&g, lambda, kappa));
     }
