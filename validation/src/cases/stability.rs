@@ -64,6 +64,13 @@
 //!   With Ω = V/r_c the model's wavelength at 40 m/s is within 0.1 % of Klingel's with the
 //!   roll rate:
 //!   Klingel's kinematics have neither loads nor that creepage.
+//!
+//!   The model follows the element's first-order formulation, forces and creepages in track
+//!   axes, so the damping checks test the element against that formulation. Turning the
+//!   contact frames with the yaw adds terms in ψ times the static creep forces (`FreeWheelset::
+//!   yawed_contact_frame`, for a note): the wavelength moves by at most 0.02 %, but the damping
+//!   ratio of this wheelset, 10⁻⁴…10⁻³ at the ×1000 coefficients, changes by up to its own
+//!   size; at the physical coefficients the same terms are negligible.
 //! - `stability.klingel.run` (slow): the same wheelset released from 2 mm and integrated; the
 //!   wavelength from the zero crossings of its lateral displacement.
 //! - `stability.critical_speed.suspended_wheelset`: `models/examples/
@@ -239,7 +246,8 @@ fn kinematic_wavelength(spec: &Spec, v: f64) -> Result<(f64, f64), Error> {
 
 /// The free wheelset's parameters as the compiled model has them at one speed: mass [kg],
 /// inertias [kg m²], spin Ω [rad/s], speed [m/s], gravity [m/s²], and the factor on Kalker's
-/// coefficients (the element's `creep_scale`).
+/// coefficients (the element's `creep_scale`); and whether the model turns the static contact
+/// forces and creepages with the yaw (not the element's formulation; for a note only).
 #[derive(Debug, Clone, Copy)]
 struct FreeWheelset {
     mass: f64,
@@ -250,6 +258,7 @@ struct FreeWheelset {
     speed: f64,
     gravity: f64,
     creep_scale: f64,
+    yawed_contact_frame: bool,
 }
 
 /// A number in the model file: a literal, or a parameter holding one.
@@ -289,6 +298,7 @@ fn free_wheelset(spec: &Spec, v: f64) -> Result<FreeWheelset, Error> {
         speed: model.speed,
         gravity: model.gravity,
         creep_scale,
+        yawed_contact_frame: false,
     })
 }
 
@@ -392,7 +402,8 @@ fn wickens_matrices(
         + Lin::of(Y, -c0 * g.kappa_gamma / r_nom);
     let xi_x = Lin::of(Y, -g.lambda_e / r_nom) + Lin::of(PSI_DOT, -g.b / v);
     // static longitudinal creep force: the table's rolling radius against the spin's V/Ω
-    let fx0 = -f11 * (1.0 - g.r0 / r_nom);
+    let xi_x0 = 1.0 - g.r0 / r_nom;
+    let fx0 = -f11 * xi_x0;
     // creep-force changes (lateral, spin moment: both wheels; longitudinal: the left wheel)
     let fy = xi_y * (-f22) + spin * (-f23) + mu(2) * (f23 * s0 / r_nom);
     let mz = xi_y * f23 + spin * (-f33) + mu(3) * (f33 * s0 / r_nom);
@@ -417,6 +428,23 @@ fn wickens_matrices(
         )
         + fx * (-2.0 * g.b)
         + Lin::of(PHI_DOT, -w.iyy * w.omega);
+    let [q_y, q_phi, q_psi] = if w.yawed_contact_frame {
+        // the contact frames turned by ψ: the static forces (Fx0 along the wheel's heading,
+        // the static lateral force ±T0 and the spin moment along its axes) and the creepage
+        // ξy = (v · t)/V, whose t now has −ψ c0 along x, −ψ c0 ξx0 with the static ξx0
+        let d_xi_y = -c0 * xi_x0;
+        [
+            q_y + Lin::of(PSI, 2.0 * fx0 - 2.0 * c0 * f22 * d_xi_y),
+            q_phi
+                + Lin::of(
+                    PSI,
+                    2.0 * g.r0 * fx0 - 2.0 * h_t * f22 * d_xi_y + 2.0 * f33 * s0 * s0 / r_nom,
+                ),
+            q_psi + Lin::of(PSI, 2.0 * g.b * t0 + 2.0 * c0 * f23 * d_xi_y),
+        ]
+    } else {
+        [q_y, q_phi, q_psi]
+    };
     let q = [q_y, q_phi, q_psi];
     let mass = Matrix3::from_diagonal(&Vector3::new(w.mass, w.ixx, w.izz));
     let damping = Matrix3::from_fn(|i, j| -q[i].0[3 + j]);
@@ -482,9 +510,22 @@ fn klingel_modes() -> Result<Outcome, Error> {
                 planar * kappa.sqrt(),
             ),
         ];
+        let mut yawed = Vec::new();
         for v in MODEL_SPEEDS {
             let (l, z) = kinematic_wavelength(&spec, v)?;
-            let (l_model, z_model) = wickens_kinematic(&g, &free_wheelset(&spec, v)?)?;
+            let w = free_wheelset(&spec, v)?;
+            let (l_model, z_model) = wickens_kinematic(&g, &w)?;
+            let (l_yawed, z_yawed) = wickens_kinematic(
+                &g,
+                &FreeWheelset {
+                    yawed_contact_frame: true,
+                    ..w
+                },
+            )?;
+            yawed.push(format!(
+                "V/f = {l_yawed:.3} m ({:+.3} %), ζ = {z_yawed:.3e} at {v} m/s",
+                100.0 * (l_yawed / l_model - 1.0)
+            ));
             // Klingel's kinematics are a 1 % reference where what they leave out (the roll
             // rate, the inertia and gyroscopic terms, the load transfer), measured on the
             // linear model, moves the wavelength by at most half the tolerance
@@ -559,6 +600,15 @@ fn klingel_modes() -> Result<Outcome, Error> {
             w.creep_scale,
             f11 * xi_x0 * 1e-3,
             w.creep_scale,
+        ));
+        notes.push(format!(
+            "λ = {lambda}: the element, and the model with it, writes the contact forces and \
+             creepages in track axes; turned with the yaw, the static creep forces (Fx0, the \
+             lateral ±f23 s0/R0) add first-order terms in ψ, with which the model gives {}: \
+             the wavelength barely moves, the small damping ratio does (the longitudinal shift \
+             of a yawed wheel's contact point, whose moment is about r0 tan γ0/b of the turned \
+             lateral force's, is left out here too)",
+            yawed.join(", ")
         ));
         notes.push(geometry_note(&g, lambda, kappa));
     }
@@ -870,6 +920,7 @@ mod tests {
             speed: 20.0,
             gravity: 9.81,
             creep_scale: 1.0,
+            yawed_contact_frame: false,
         };
         let wc = WheelContact {
             f: [1e10, 1e10, 0.0, 0.0],
