@@ -62,8 +62,7 @@
 //!   μ11 Fx0 term), a yaw moment that lengthens the wavelength about as V². Relative to the
 //!   yaw creep moment 2 f11 b λe y/R0 it is ∝ ξx0 ΔN/(N0 λe y), the same at any creep factor.
 //!   With Ω = V/r_c the model's wavelength at 40 m/s is within 0.1 % of Klingel's with the
-//!   roll rate:
-//!   Klingel's kinematics have neither loads nor that creepage.
+//!   roll rate: Klingel's kinematics have neither loads nor that creepage.
 //!
 //!   The model follows the element's first-order formulation, forces and creepages in track
 //!   axes, so the damping checks test the element against that formulation. Turning the
