@@ -56,9 +56,11 @@
     Benchmark Vehicle 1 substitutes (Iwnicki 1998) on a synthetic German-low track, not the
     paper's measured track, and the paper does not give the speed of its simulated PSDs.
   evidence: >-
-    3.37 Hz (a second peak of nearly equal height at 2.38 Hz) against the measured 4.93 Hz and
-    the paper's model 4.38 Hz; the car-body bounce, which depends on the documented car-body
-    data, agrees within 5 % (docs/models.md, Corail).
+    2.84 Hz (with 3.19 and 2.50 Hz close behind) against the measured 4.93 Hz and the paper's
+    model 4.38 Hz; over track seeds 1-6 (`engine run models/corail.yaml --set track_seed=N`) the
+    strongest peak lies at 2.42-2.98 Hz, so no realisation of the synthetic track comes near;
+    the car-body bounce, which depends on the documented car-body data, agrees within 9 % on
+    every one of those seeds (1.15-1.30 Hz against 1.26 Hz; docs/models.md, Corail).
   date: 2026-12-22
 
 - case: touati2018.corail.psd_peaks
@@ -67,7 +69,10 @@
     The substitute (Manchester Benchmark Vehicle 1) primary and secondary suspension, as for the
     wheelset lateral peak.
   evidence: >-
-    3.38 Hz against the measured 4.67 Hz and the paper's model 4.30 Hz (docs/models.md, Corail).
+    3.22 Hz against the measured 4.67 Hz and the paper's model 4.30 Hz; over track seeds 1-6
+    the strongest peak lies at 2.67-4.12 Hz (seed 4 would pass, -11.8 %), a spread that shows
+    the peak of a 55 s record is set by the track realisation as much as by the vehicle
+    (docs/models.md, Corail).
   date: 2026-12-22
 
 - case: touati2018.corail.psd_peaks
@@ -76,6 +81,7 @@
     With the substitute suspension the bogie bounce mode lies near 7.4 Hz, so the paper's
     4.30 Hz "bogie vertical" peak cannot be that mode in this model.
   evidence: >-
-    8.02 Hz against the measured 4.78 Hz; the eigenvalue analysis gives the bogie bounce at
-    7.4 Hz and a hand estimate 7.46 Hz (docs/models.md, Corail).
+    8.42 Hz against the measured 4.78 Hz (7.92-8.60 Hz over track seeds 1-6); the eigenvalue
+    analysis gives the bogie bounce at 7.4 Hz and a hand estimate 7.46 Hz (docs/models.md,
+    Corail).
   date: 2026-12-22

@@ -8,7 +8,7 @@
 //!
 //! `cargo test` runs a sample of tracks through the start and a few seconds past the
 //! run-in; `cargo test --release -p engine-tests --test start -- --ignored` runs every one of
-//! 100 seeds × 4 lengths for both models over the whole track (about 10 min on 2 cores).
+//! 100 seeds × 4 lengths for both models over the whole track (800 runs, 10–20 min on 2 cores).
 
 use std::path::{Path, PathBuf};
 
@@ -144,7 +144,7 @@ fn a_failed_equilibrium_names_its_largest_residuals_and_the_run_in() {
 
 /// Every one of 100 seeds × 4 lengths, both models, the whole track.
 #[test]
-#[ignore = "about 10 min on 2 cores: run with --ignored"]
+#[ignore = "10–20 min on 2 cores: run with --ignored"]
 fn the_corail_and_a_train_of_two_start_and_complete_on_100_tracks_of_4_lengths() {
     let cases: Vec<(&str, u32, f64)> = [CORAIL, PAIR]
         .into_iter()

@@ -201,14 +201,31 @@ fn stats(a: &StatsArgs) -> Result<(), Error> {
         Some(list) => list.split(',').map(band).collect::<Result<_, _>>()?,
         None => Vec::new(),
     };
+    // a report's problems come from this record with these options: name the file
+    let in_file = |e: Error| match e {
+        Error::Input(d) if d.location.prefix().is_none() => Error::input(
+            engine::diag::Location::file(&a.file),
+            format!(
+                "{} (--twist-base {} m, --section {} m)",
+                d.message, a.twist_base, a.section
+            ),
+        ),
+        other => other,
+    };
     if bands.is_empty() {
-        print!("{}", stats_report(&rec, None, a.section, a.twist_base)?);
+        print!(
+            "{}",
+            stats_report(&rec, None, a.section, a.twist_base).map_err(in_file)?
+        );
     }
     for (k, b) in bands.iter().enumerate() {
         if k > 0 {
             println!();
         }
-        print!("{}", stats_report(&rec, Some(*b), a.section, a.twist_base)?);
+        print!(
+            "{}",
+            stats_report(&rec, Some(*b), a.section, a.twist_base).map_err(in_file)?
+        );
     }
     let band = bands.first().copied();
     let target = a.spectrum.as_deref().map(spectrum_from_arg).transpose()?;

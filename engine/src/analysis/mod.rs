@@ -447,25 +447,26 @@ pub fn analyze(ch: &Channels, cfg: &AnalysisConfig) -> Result<AnalysisResults, E
         ));
     }
     let trimmed;
-    let ch = if run_in > 0.0 {
-        let record = ch.time[ch.time.len() - 1] - ch.time[0];
-        trimmed = ch.after(run_in).ok_or_else(|| {
-            Error::input(
-                Location::file(&ch.path),
-                format!(
-                    "the analysis leaves out the first {run_in:.2} s (run_in_s: the track's \
-                     run-in by default), which is the whole record of {record:.2} s: run longer, \
-                     or set analysis: {{run_in_s: 0}}"
-                ),
-            )
-        })?;
-        notes.push(format!(
-            "the first {run_in:.2} s (the run-in) are left out of the spectra, comfort and \
-             safety figures"
-        ));
-        &trimmed
-    } else {
-        ch
+    let record = ch.time[ch.time.len() - 1] - ch.time[0];
+    let ch = match (run_in > 0.0).then(|| ch.after(run_in)).flatten() {
+        Some(c) => {
+            trimmed = c;
+            notes.push(format!(
+                "the first {run_in:.2} s (the run-in) are left out of the spectra, comfort and \
+                 safety figures"
+            ));
+            &trimmed
+        }
+        None => {
+            // a run shorter than its run-in (a quick look with --duration): analyse it whole
+            if run_in > 0.0 {
+                notes.push(format!(
+                    "the record ({record:.2} s) ends before the run-in ({run_in:.2} s) is over: \
+                     analysed whole, start transient and faded-in irregularities included"
+                ));
+            }
+            ch
+        }
     };
     let fs = ch.fs();
     let duration_s = ch.time[ch.time.len() - 1] - ch.time[0];

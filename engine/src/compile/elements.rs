@@ -594,6 +594,16 @@ impl Ctx<'_> {
                 )?)
             }
         };
+        // creepages are relative to the running speed: the element is undefined at rest
+        if !(self.speed > 0.0 && self.speed.is_finite()) {
+            return Err(Error::input(
+                w.loc.clone(),
+                format!(
+                    "wheel–rail element '{name}' needs a positive running speed (`speed:` is {} m/s)",
+                    self.speed
+                ),
+            ));
+        }
         let r0 = 0.5 * (columns.nominal_radius[0] + columns.nominal_radius[1]);
         let spin = if body.spin == 0.0 {
             self.speed / r0

@@ -188,9 +188,13 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
             let nf = free.len();
             let mff = DMatrix::from_fn(nf, nf, |i, j| m6[(free[i], free[j])]);
             let inv = mff.clone().try_inverse().ok_or_else(|| {
+                let fb = &flat_bodies[b.id.index()];
                 Error::input(
-                    Location::None,
-                    format!("the mass matrix of body '{}' is singular", b.name),
+                    fb.spec.inertia.as_ref().map_or_else(|| fb.spec.loc.clone(), |i| i.loc.clone()),
+                    format!(
+                        "the mass matrix of body '{}' is singular: a free coordinate has no mass or inertia",
+                        b.name
+                    ),
                 )
             })?;
             // right-hand side per free coordinate
@@ -351,6 +355,14 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
                 }
             }
             let mut cfg = a.value.clone();
+            if let Some(v) = cfg.run_in_s
+                && !(v >= 0.0 && v.is_finite())
+            {
+                return Err(Error::input(
+                    a.loc.clone(),
+                    format!("analysis: run_in_s must be a non-negative time in s (found {v})"),
+                ));
+            }
             // by default the analyses leave out the time until the last wheelset is past the
             // track's run-in (the start transient, and irregularities not yet at full size)
             if cfg.run_in_s.is_none() {

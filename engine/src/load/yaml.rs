@@ -50,9 +50,19 @@ impl<'de> Deserialize<'de> for RawExpr {
                 Ok(RawExpr::ok(v.to_string()))
             }
             fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawExpr, E> {
+                // YAML's .nan and .inf: report them as written, not as Rust spells them
+                if !v.is_finite() {
+                    return Ok(RawExpr(String::new(), Some("a value that is not finite")));
+                }
                 Ok(RawExpr::ok(format!("{v:?}")))
             }
             fn visit_str<E: de::Error>(self, v: &str) -> Result<RawExpr, E> {
+                // the deserialiser hands YAML's not-a-number and infinities (`nan`, `.inf`)
+                // over in their canonical spelling, which the user may not have written
+                let canonical = v.trim_start_matches(['+', '-']).to_ascii_lowercase();
+                if canonical == ".nan" || canonical == ".inf" {
+                    return Ok(RawExpr(String::new(), Some("a value that is not finite")));
+                }
                 Ok(RawExpr::ok(v.to_string()))
             }
             fn visit_bool<E: de::Error>(self, _: bool) -> Result<RawExpr, E> {
@@ -75,7 +85,9 @@ impl<'de> Deserialize<'de> for RawExpr {
 }
 
 type SExpr = YSpanned<RawExpr>;
-type SVec3 = YSpanned<[SExpr; 3]>;
+/// A list of expressions of a fixed length: read as a list of any length, so that a wrong
+/// length is reported at the list (serde's fixed-size arrays report it without a position).
+type SVec3 = YSpanned<Vec<SExpr>>;
 
 /// An ordered map (YAML mappings keep their order; parameters may depend on earlier ones).
 #[derive(Debug)]
@@ -437,7 +449,7 @@ struct RawTrack {
     half_base: Option<SExpr>,
 }
 
-type SVec2 = YSpanned<[SExpr; 2]>;
+type SVec2 = YSpanned<Vec<SExpr>>;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -585,14 +597,36 @@ impl Ctx {
     }
 
     fn vec3(&self, v: &SVec3) -> Vec3Src {
-        Spanned::new(
-            [
-                self.expr(&v.value[0]),
-                self.expr(&v.value[1]),
-                self.expr(&v.value[2]),
-            ],
-            self.loc(&v.referenced),
-        )
+        let [a, b, c] = self.fixed::<3>(v, "[x, y, z]");
+        Spanned::new([a, b, c], self.loc(&v.referenced))
+    }
+
+    /// The `N` expressions of a list, or (recorded as the file's first error) a message at
+    /// the list naming the expected form and the count found.
+    fn fixed<const N: usize>(&self, v: &YSpanned<Vec<SExpr>>, form: &str) -> [ExprSrc; N] {
+        let loc = self.loc(&v.referenced);
+        if v.value.len() != N {
+            let mut first = self.first_error.borrow_mut();
+            if first.is_none() {
+                *first = Some(Error::input(
+                    loc.clone(),
+                    format!(
+                        "expected a list of {N} values {form}, found {} value{}",
+                        v.value.len(),
+                        if v.value.len() == 1 { "" } else { "s" }
+                    ),
+                ));
+            }
+        }
+        std::array::from_fn(|k| {
+            v.value.get(k).map_or_else(
+                || ExprSrc {
+                    text: "0".to_string(),
+                    loc: loc.clone(),
+                },
+                |e| self.expr(e),
+            )
+        })
     }
 
     fn vec3_from(&self, items: &[SExpr], loc: Location, what: &str) -> Result<Vec3Src, Error> {
@@ -1079,7 +1113,7 @@ impl Ctx {
                     dx: ex(&r.dx),
                     band: r.band.as_ref().map(|b| {
                         Spanned::new(
-                            [self.expr(&b.value[0]), self.expr(&b.value[1])],
+                            self.fixed::<2>(b, "[shortest, longest]"),
                             self.loc(&b.referenced),
                         )
                     }),
