@@ -252,6 +252,10 @@ pub enum Error {
     /// Numerical trouble during a run (NaN, step-size collapse, derailment). Exit code 3.
     #[error("{0}")]
     Numerical(String),
+    /// The run was stopped by a signal (Ctrl-C, SIGTERM); what it wrote is kept. Exit code 130,
+    /// as a shell reports a command ended by Ctrl-C.
+    #[error("{0}")]
+    Interrupted(String),
     /// Reading or writing files failed. Exit code 1.
     #[error("{context}: {source}")]
     Io {
@@ -276,6 +280,7 @@ impl Error {
         match self {
             Error::Input(_) => 2,
             Error::Numerical(_) => 3,
+            Error::Interrupted(_) => 130,
             Error::Io { .. } => 1,
         }
     }

@@ -120,6 +120,8 @@ pub struct RunOptions {
     pub atol: Option<f64>,
     /// Show a progress bar on the terminal.
     pub progress: bool,
+    /// Set (by a signal handler) to stop the run: see [`simulate::RunOptions::interrupt`].
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// What a completed [`run_model`] produced.
@@ -198,6 +200,7 @@ impl RunOptions {
             rtol: positive(self.rtol, "rtol")?,
             atol: positive(self.atol, "atol")?,
             progress: self.progress,
+            interrupt: self.interrupt.clone(),
         })
     }
 }
@@ -259,6 +262,16 @@ pub fn run_model(opts: &RunOptions) -> Result<RunOutcome, RunFailure> {
         }
         Err(e) => return Err(fail!(e)),
     };
+    if sim
+        .interrupt
+        .as_ref()
+        .is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+    {
+        return Err(fail!(Error::Interrupted(format!(
+            "interrupted after the integration: the results in {} are complete, the report was not written",
+            out_dir.display()
+        ))));
+    }
     let analysed = stages
         .time(Stage::Analyse, || postprocess::analyse(&model, &out_dir))
         .map_err(|e| fail!(e))?;

@@ -3,22 +3,27 @@
 //! A run starts from the static equilibrium under gravity (Newton on the assembled
 //! equations with all velocities zero, at t = 0) unless the model asks for its nominal
 //! position, adds the model's initial offsets, integrates with the chosen method and streams
-//! the output channels to `channels.csv` at the output rate. Files are written to temporary
-//! names and renamed, also when the integration fails, so the results up to the failure are
-//! kept; the failure message names the time, the offending states and elements.
+//! the output channels to `channels.csv` at the output rate. The channels go to a temporary
+//! file while the previous results stay in place, and are switched in with `summary.json`
+//! when the integration ends ([`crate::output::results`] tells the protocol), also when it
+//! fails or is interrupted, so the results up to the failure are kept; the failure message
+//! names the time, the offending states and elements.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use nalgebra::{DMatrix, DVector};
-use serde_json::json;
+use serde_json::{Value, json};
 use solvers::{Control, Failure, FailureKind, Method, Settings as SolverSettings, Stats};
 
 use crate::diag::Error;
 use crate::model::Model;
 use crate::ode::ModelOde;
-use crate::output::{push_f64, write_atomic};
+use crate::output::results::{self, ChannelsId, Fnv1a};
+use crate::output::{push_f64, remove_stale_temporaries, temporary_path, write_atomic};
 use crate::spec::StartKind;
 
 /// Result of the static-equilibrium search.
@@ -264,6 +269,9 @@ pub struct RunOptions {
     pub atol: Option<f64>,
     /// Show a progress bar on the terminal.
     pub progress: bool,
+    /// Set (by a signal handler) to stop the run at the next output time: the rows written
+    /// until then are kept with the status `interrupted` ([`Error::Interrupted`]).
+    pub interrupt: Option<Arc<AtomicBool>>,
 }
 
 /// What a completed run reports.
@@ -367,36 +375,47 @@ pub fn diagnose(model: &Model, t: f64, y: &[f64]) -> String {
     s
 }
 
-/// Streams channel rows to a temporary CSV file, renamed into place when finished.
+/// Streams channel rows to a temporary CSV file beside `channels.csv`, counting and hashing
+/// them for the summary. [`ChannelWriter::commit`] renames it into place; dropped uncommitted
+/// (an error, a panic), it removes the temporary file.
 struct ChannelWriter {
     tmp: PathBuf,
     path: PathBuf,
-    file: std::io::BufWriter<std::fs::File>,
+    file: Option<std::io::BufWriter<std::fs::File>>,
     line: String,
+    hash: Fnv1a,
+    bytes: u64,
+    rows: usize,
+    committed: bool,
 }
 
 impl ChannelWriter {
     fn create(path: &Path, header: &[String]) -> Result<Self, Error> {
-        if let Some(d) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(d)
-                .map_err(|e| Error::io(format!("cannot create {}", d.display()), e))?;
-        }
-        let name = path.file_name().map_or_else(
-            || "channels.csv".into(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+        let tmp = temporary_path(path);
         let f = std::fs::File::create(&tmp)
             .map_err(|e| Error::io(format!("cannot write {}", tmp.display()), e))?;
         let mut w = Self {
             tmp,
             path: path.to_path_buf(),
-            file: std::io::BufWriter::new(f),
-            line: String::new(),
+            file: Some(std::io::BufWriter::new(f)),
+            line: header.join(","),
+            hash: Fnv1a::default(),
+            bytes: 0,
+            rows: 0,
+            committed: false,
         };
-        let head = header.join(",");
-        writeln!(w.file, "{head}").map_err(|e| Error::io("cannot write channels", e))?;
+        w.line.push('\n');
+        w.write_line()
+            .map_err(|e| Error::io("cannot write channels", e))?;
         Ok(w)
+    }
+
+    fn write_line(&mut self) -> std::io::Result<()> {
+        let file = self.file.as_mut().ok_or(std::io::ErrorKind::BrokenPipe)?;
+        file.write_all(self.line.as_bytes())?;
+        self.hash.update(self.line.as_bytes());
+        self.bytes += self.line.len() as u64;
+        Ok(())
     }
 
     fn row(&mut self, t: f64, values: &[f64]) -> std::io::Result<()> {
@@ -407,15 +426,43 @@ impl ChannelWriter {
             push_f64(&mut self.line, *v);
         }
         self.line.push('\n');
-        self.file.write_all(self.line.as_bytes())
+        self.write_line()?;
+        self.rows += 1;
+        Ok(())
     }
 
-    fn finish(mut self) -> Result<(), Error> {
-        self.file
-            .flush()
-            .map_err(|e| Error::io("cannot write channels", e))?;
+    /// Flush the rows to disk (still under the temporary name) and say what was written.
+    fn complete(&mut self) -> Result<ChannelsId, Error> {
+        let synced = match self.file.take() {
+            Some(f) => f
+                .into_inner()
+                .map_err(std::io::IntoInnerError::into_error)
+                .and_then(|f| f.sync_all()),
+            None => Ok(()),
+        };
+        synced.map_err(|e| Error::io(format!("cannot write {}", self.tmp.display()), e))?;
+        Ok(ChannelsId {
+            rows: self.rows,
+            bytes: self.bytes,
+            fnv1a64: self.hash.hex(),
+        })
+    }
+
+    /// Rename the completed file into place.
+    fn commit(mut self) -> Result<(), Error> {
         std::fs::rename(&self.tmp, &self.path)
-            .map_err(|e| Error::io(format!("cannot write {}", self.path.display()), e))
+            .map_err(|e| Error::io(format!("cannot write {}", self.path.display()), e))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for ChannelWriter {
+    fn drop(&mut self) {
+        self.file = None;
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
     }
 }
 
@@ -443,8 +490,20 @@ pub fn run_from(
     let nout = (duration / dt + 1e-9).floor() as usize + 1;
     let times: Vec<f64> = (0..nout).map(|k| k as f64 * dt).collect();
 
-    let channels_path = opts.out_dir.join("channels.csv");
-    let summary_path = opts.out_dir.join("summary.json");
+    let stop = opts.interrupt.as_deref();
+    if stop.is_some_and(|f| f.load(Ordering::Relaxed)) {
+        return Err(Error::Interrupted(format!(
+            "interrupted before the integration; the results in {} are unchanged",
+            opts.out_dir.display()
+        )));
+    }
+    let dir = &opts.out_dir;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Error::io(format!("cannot create {}", dir.display()), e))?;
+    // the leftovers of runs killed before they could clean up
+    remove_stale_temporaries(dir);
+    let channels_path = dir.join(results::CHANNELS);
+    let summary_path = dir.join(results::SUMMARY);
     let mut header = vec!["time [s]".to_string()];
     header.extend(model.channels.iter().map(crate::model::Channel::header));
     let mut writer = ChannelWriter::create(&channels_path, &header)?;
@@ -477,6 +536,7 @@ pub fn run_from(
     let mut io_error: Option<std::io::Error> = None;
     let mut samples = 0;
     let mut last_t = 0.0;
+    let mut interrupted = false;
     let result = solvers::integrate(&mut ode, method, 0.0, y0, &times, &settings, &mut |t, y| {
         model.eval_channels(&mut chan_data, t, y, &mut values);
         if let Err(e) = writer.row(t, &values) {
@@ -489,15 +549,20 @@ pub fn run_from(
             b.set_position((t * 1000.0).round() as u64);
             b.set_message(format!("{t:.2} s"));
         }
+        if stop.is_some_and(|f| f.load(Ordering::Relaxed)) {
+            interrupted = true;
+            return Control::Stop("interrupted".into());
+        }
         Control::Continue
     });
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    writer.finish()?;
     if let Some(e) = io_error {
+        // the previous results stay; dropping the writer removes its temporary file
         return Err(Error::io("cannot write channels", e));
     }
+    let channels = writer.complete()?;
 
     let (stats, failure): (Stats, Option<Failure>) = match result {
         Ok(s) => (s, None),
@@ -505,9 +570,12 @@ pub fn run_from(
     };
     let status = match &failure {
         None => "completed".to_string(),
+        Some(_) if interrupted => "interrupted".to_string(),
         Some(f) => format!("failed: {f}"),
     };
     let mut summary = json!({
+        "run_id": results::new_run_id(),
+        "channels": channels.to_json(),
         "model": model.name,
         "model_file": model.path.display().to_string(),
         "dof": model.ndof(),
@@ -531,9 +599,14 @@ pub fn run_from(
     if let Some(eq) = &equilibrium {
         summary["static_equilibrium"] = static_summary(model, eq);
     }
-    let text = serde_json::to_string_pretty(&summary).expect("summary serialises");
-    write_atomic(&summary_path, format!("{text}\n").as_bytes())?;
+    commit_results(dir, writer, summary)?;
 
+    if interrupted {
+        return Err(Error::Interrupted(format!(
+            "interrupted at t = {last_t:.6} s; the results up to then are in {}",
+            dir.display()
+        )));
+    }
     if let Some(f) = failure {
         let detail = diagnose(model, f.t, &f.y);
         let mut kind = match &f.kind {
@@ -560,6 +633,30 @@ pub fn run_from(
         channels_path,
         summary_path,
     })
+}
+
+/// Switch a new result set in (the protocol of [`crate::output::results`]): `summary.json`
+/// saying `running` with this process's id, the channels file renamed into place, then
+/// `summary.json` with the run's status. A failure before the rename keeps the previous set
+/// whole; one after it leaves a `running` summary, read as interrupted once this process ends.
+fn commit_results(dir: &Path, writer: ChannelWriter, mut summary: Value) -> Result<(), Error> {
+    let path = dir.join(results::SUMMARY);
+    let write = |s: &Value| {
+        let text = serde_json::to_string_pretty(s).expect("summary serialises");
+        write_atomic(&path, format!("{text}\n").as_bytes())
+    };
+    let status = summary["status"].take();
+    summary["status"] = json!("running");
+    summary["pid"] = json!(std::process::id());
+    write(&summary)?;
+    writer.commit()?;
+    // the report of the previous results no longer describes these
+    let _ = std::fs::remove_file(dir.join("report.md"));
+    summary["status"] = status;
+    if let Some(m) = summary.as_object_mut() {
+        m.remove("pid");
+    }
+    write(&summary)
 }
 
 /// Static element forces and coordinates at the equilibrium, for the summary.

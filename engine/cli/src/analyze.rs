@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use engine::analysis::{AnalysisConfig, Channels, analyze, report};
 use engine::diag::{Error, Location};
+use engine::output::results::{self, SetState};
 
 /// Post-process a results directory: PSDs with peaks, ride comfort, running safety.
 #[derive(Args, Debug)]
@@ -70,7 +71,15 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Error> {
     if let Some(s) = args.segment {
         cfg.psd.segment_s = s;
     }
-    let channels = Channels::read(&dir.join("channels.csv"))?;
+    // a set still being written, or channels that are not the summary's, are refused; the
+    // rows of a run that stopped early are valid data (the run analyses them itself)
+    if let SetState::Stopped { status, .. } = results::inspect(dir)? {
+        eprintln!(
+            "warning: {}: the run did not complete (status {status}); analysing the rows it wrote",
+            dir.join(results::SUMMARY).display()
+        );
+    }
+    let channels = Channels::read(&dir.join(results::CHANNELS))?;
     let res = analyze(&channels, &cfg)?;
     let out = args.out.as_deref().unwrap_or(dir);
     // the sections `engine run` wrote about the model and the run are kept

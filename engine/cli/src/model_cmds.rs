@@ -2,9 +2,12 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 use clap::Args;
 use engine::diag::Error;
+use signal_hook::consts::{SIGINT, SIGTERM};
 
 #[derive(Args, Debug)]
 pub struct CheckArgs {
@@ -74,6 +77,21 @@ pub struct RunArgs {
     pub set: Vec<String>,
 }
 
+/// A flag set by Ctrl-C or SIGTERM, which the run checks at every output time. A second
+/// signal ends the process at once (exit code 130), for a run stuck where it does not check.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [SIGINT, SIGTERM] {
+        // the shutdown goes first: on the first signal the flag is not yet set
+        let ok = signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(&flag))
+            .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&flag)));
+        if let Err(e) = ok {
+            eprintln!("warning: Ctrl-C will end the run without its summary: {e}");
+        }
+    }
+    flag
+}
+
 pub fn run(a: &RunArgs) -> Result<(), Error> {
     let opts = engine::pipeline::RunOptions {
         model: a.model.clone(),
@@ -84,6 +102,7 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         rtol: a.rtol,
         atol: a.atol,
         progress: !a.quiet && std::io::stderr().is_terminal(),
+        interrupt: Some(interrupt_flag()),
     };
     let o = match engine::pipeline::run_model(&opts) {
         Ok(o) => o,

@@ -2,11 +2,14 @@
 //!
 //! Files are written to a temporary file in the target directory and renamed, so a reader never
 //! sees a half-written file and an interrupted run leaves the previous complete file in place.
+//! Temporary names carry the writer's process id ([`temporary_path`]), so that a later run can
+//! tell the leftovers of a killed process from a live one's ([`remove_stale_temporaries`]).
 
 pub mod plot;
+pub mod results;
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::diag::Error;
 
@@ -17,10 +20,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
         std::fs::create_dir_all(d)
             .map_err(|e| Error::io(format!("cannot create directory {}", d.display()), e))?;
     }
-    let name = path
-        .file_name()
-        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    let tmp = temporary_path(path);
     let result = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -31,6 +31,53 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
         let _ = std::fs::remove_file(&tmp);
         Error::io(format!("cannot write {}", path.display()), e)
     })
+}
+
+/// The temporary file `path` is written to before it is renamed into place:
+/// `.NAME.PID.tmp` beside it, hidden and tagged with this process's id.
+pub fn temporary_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// The process id a [`temporary_path`] file name is tagged with.
+pub fn temporary_owner(file_name: &str) -> Option<u32> {
+    let stem = file_name.strip_prefix('.')?.strip_suffix(".tmp")?;
+    let (_, pid) = stem.rsplit_once('.')?;
+    pid.parse().ok()
+}
+
+/// Whether process `pid` is running. Where that cannot be told (no `/proc`), every process
+/// counts as running, so that nothing a live run writes is removed.
+pub fn process_alive(pid: u32) -> bool {
+    let proc = Path::new("/proc");
+    !proc.is_dir() || proc.join(pid.to_string()).exists()
+}
+
+/// Remove the temporary files in `dir` left by processes that have ended (a run killed before
+/// it could clean up); returns how many were removed.
+pub fn remove_stale_temporaries(dir: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let own = std::process::id();
+    let mut removed = 0;
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(pid) = temporary_owner(&name.to_string_lossy()) else {
+            continue;
+        };
+        if pid != own
+            && !process_alive(pid)
+            && e.file_type().is_ok_and(|t| t.is_file())
+            && std::fs::remove_file(e.path()).is_ok()
+        {
+            removed += 1;
+        }
+    }
+    removed
 }
 
 /// Format a CSV table from a header and columns of equal length (shortest-round-trip floats).
@@ -150,5 +197,34 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "two");
         let leftovers = std::fs::read_dir(p.parent().unwrap()).unwrap().count();
         assert_eq!(leftovers, 1);
+    }
+
+    #[test]
+    fn a_failed_atomic_write_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        // a directory in the way makes the rename fail after the temporary was written
+        let p = dir.path().join("summary.json");
+        std::fs::create_dir(&p).unwrap();
+        assert!(write_atomic(&p, b"{}").is_err());
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    #[test]
+    fn stale_temporaries_of_ended_processes_are_removed() {
+        let dir = tempfile::tempdir().unwrap();
+        let own = temporary_path(&dir.path().join("channels.csv"));
+        assert_eq!(
+            temporary_owner(&own.file_name().unwrap().to_string_lossy()),
+            Some(std::process::id())
+        );
+        std::fs::write(&own, "x").unwrap();
+        // a pid above the kernel's limit (2^22) never runs
+        let dead = dir.path().join(".channels.csv.99999999.tmp");
+        std::fs::write(&dead, "x").unwrap();
+        let other = dir.path().join("notes.tmp");
+        std::fs::write(&other, "x").unwrap();
+        assert_eq!(remove_stale_temporaries(dir.path()), 1);
+        assert!(own.exists() && other.exists() && !dead.exists());
     }
 }

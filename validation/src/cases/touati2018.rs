@@ -120,6 +120,7 @@ fn corail_psd_peaks() -> Result<Outcome, Error> {
         rtol: None,
         atol: None,
         progress: false,
+        interrupt: None,
     };
     let run = engine::simulate::run(&model, &opts)?;
     let pp = engine::postprocess::post_process(
