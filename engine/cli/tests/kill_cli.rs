@@ -195,8 +195,10 @@ fn a_run_killed_at_random_moments_leaves_a_complete_set() {
         });
         seen.insert(if status.success() {
             "finished".to_string()
+        } else if set.channels.is_some() && set.channels == before {
+            format!("previous set ({state})")
         } else {
-            state.clone()
+            format!("new set ({state})")
         });
         // the reader's side: a finished set is analysed; a set left mid-switch is refused,
         // unless its channels are already the ones its summary names (then a warning)
@@ -231,8 +233,8 @@ fn a_run_killed_at_random_moments_leaves_a_complete_set() {
         .filter(|n| n.starts_with('.'))
         .collect();
     assert!(hidden.is_empty(), "left behind: {hidden:?}");
-    // what the kills hit, to see the spread: finished, none, completed (the previous set),
-    // running (mid-switch), interrupted
+    // what the kills left, to see the spread: the previous set, the new one (killed in the
+    // post-processing, or mid-switch: running), or the run had finished
     eprintln!("{trials} kills (seed {seed}, runs of {wall:.2} s): {seen:?}");
 }
 
