@@ -129,7 +129,12 @@ pub fn inspect(dir: &Path) -> Result<SetState, Error> {
     let text = match std::fs::read_to_string(&summary_path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(SetState::Unchecked),
-        Err(e) => return Err(Error::io(format!("cannot read {}", summary_path.display()), e)),
+        Err(e) => {
+            return Err(Error::io(
+                format!("cannot read {}", summary_path.display()),
+                e,
+            ));
+        }
     };
     let refuse = |msg: String| Err(Error::input(Location::file(&summary_path), msg));
     let Ok(summary) = serde_json::from_str::<Value>(&text) else {
@@ -157,7 +162,12 @@ pub fn inspect(dir: &Path) -> Result<SetState, Error> {
                     "status {status}, and there is no {CHANNELS}; run the model again"
                 ));
             }
-            Err(e) => return Err(Error::io(format!("cannot read {}", channels_path.display()), e)),
+            Err(e) => {
+                return Err(Error::io(
+                    format!("cannot read {}", channels_path.display()),
+                    e,
+                ));
+            }
         };
         if found != expected {
             return refuse(format!(
@@ -237,7 +247,14 @@ mod tests {
         // the parent of this test process is alive
         let parent = std::fs::read_to_string("/proc/self/stat")
             .ok()
-            .and_then(|s| s.rsplit(')').next()?.split_whitespace().nth(1)?.parse().ok());
+            .and_then(|s| {
+                s.rsplit(')')
+                    .next()?
+                    .split_whitespace()
+                    .nth(1)?
+                    .parse()
+                    .ok()
+            });
         if let Some(ppid) = parent {
             set(d, csv, "running", &[("pid", json!(ppid))]);
             let e = inspect(d).unwrap_err();
