@@ -117,6 +117,25 @@ pub struct Settings {
     pub start: StartKind,
 }
 
+/// Most output rows a run may ask for: 10⁷ rows (a day at 100 Hz, or 100 s at 100 kHz). The
+/// output times are allocated before the run and every row is written to `channels.csv`
+/// (tens of bytes per channel), so a duration or rate typed in the wrong unit must be refused
+/// before anything is allocated.
+pub const MAX_OUTPUT_ROWS: f64 = 1e7;
+
+/// Check that `duration` [s] at `output_rate` [Hz] stays within [`MAX_OUTPUT_ROWS`]; the
+/// message names both values and the limit.
+pub fn check_output_rows(duration: f64, output_rate: f64) -> Result<(), String> {
+    let rows = duration * output_rate;
+    if rows <= MAX_OUTPUT_ROWS {
+        Ok(())
+    } else {
+        Err(format!(
+            "duration {duration} s at output_rate {output_rate} Hz asks for {rows:.3e} output rows; at most {MAX_OUTPUT_ROWS:.0e} are allowed (are the units s and Hz?)"
+        ))
+    }
+}
+
 /// The compiled, immutable model.
 #[derive(Debug, Clone)]
 pub struct Model {

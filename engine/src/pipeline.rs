@@ -228,6 +228,10 @@ pub fn run_model(opts: &RunOptions) -> Result<RunOutcome, RunFailure> {
         .clone()
         .unwrap_or_else(|| default_out_dir(&opts.model));
     let sim = opts.simulate_options(&out_dir).map_err(|e| fail!(e))?;
+    if let Some(d) = sim.duration {
+        crate::model::check_output_rows(d, model.settings.output_rate)
+            .map_err(|m| fail!(Error::input(Location::None, format!("--duration: {m}"))))?;
+    }
     let simulated = stages
         .time(Stage::Equilibrium, || simulate::start_state(&model))
         .and_then(|(y0, eq)| {

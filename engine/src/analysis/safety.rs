@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use super::comfort::percentile;
 use super::signal::{Band, butterworth};
-use crate::diag::Error;
+use crate::diag::{Error, Location};
 
 /// Nadal's limit (Y/Q)_lim = (tan β − μ) / (1 + μ tan β) for flange angle β [rad] and
 /// friction coefficient μ (`docs/sources.md` \[Nadal 1908\], secondary).
@@ -76,6 +76,9 @@ impl Default for SafetySettings {
     }
 }
 
+/// Most sliding-mean windows of one evaluation: 10⁷ (5000 km at the standard 0.5 m step).
+pub const MAX_WINDOWS: f64 = 1e7;
+
 /// Mean of `x` over windows of length `window` centred every `step` along the distance `s`
 /// (non-decreasing, same length as `x`). Windows are placed from s[0] + window/2 to
 /// s[end] − window/2; returns (centres, means).
@@ -103,6 +106,18 @@ pub fn sliding_mean_over_distance(
         ));
     }
     let (first, last) = (s[0] + 0.5 * window, s[s.len() - 1] - 0.5 * window);
+    // the loop below runs once per window: a speed or step in the wrong unit must not make it
+    // run (and allocate) for ever
+    let windows = (last - first) / step;
+    if !(windows <= MAX_WINDOWS) {
+        return Err(Error::input(
+            Location::None,
+            format!(
+                "sliding mean: {:.3e} m of track in steps of {step} m are {windows:.3e} windows; at most {MAX_WINDOWS:.0e} are allowed (is the speed in m/s, the step in m?)",
+                s[s.len() - 1] - s[0]
+            ),
+        ));
+    }
     let mut centres = Vec::new();
     let mut means = Vec::new();
     // two pointers over [c − w/2, c + w/2], with a prefix sum for the window total

@@ -195,6 +195,7 @@ pub fn compare(model: &Model, opts: &CompareOptions) -> Result<Comparison, Error
             "duration must be a positive number (found {duration})"
         )));
     }
+    crate::model::check_output_rows(duration, model.settings.output_rate).map_err(arg_error)?;
     let dt = 1.0 / model.settings.output_rate;
     let nout = (duration / dt + 1e-9).floor() as usize + 1;
     if nout < 2 {

@@ -52,6 +52,11 @@ pub fn compilations_on_this_thread() -> usize {
 /// Compile a specification into a model.
 pub fn compile(spec: &Spec) -> Result<Model, Error> {
     COMPILATIONS.with(|c| c.set(c.get() + 1));
+    // every value comes from the model file: a check that knows no finer place names it
+    compile_located(spec).map_err(|e| locate(e, &spec.loc))
+}
+
+fn compile_located(spec: &Spec) -> Result<Model, Error> {
     let Flat {
         scopes,
         bodies: flat_bodies,
@@ -150,7 +155,11 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
         for (i, el) in built.iter().enumerate() {
             if el.emit_last() == last {
                 asm.begin_element(ElementId(u32::try_from(i).expect("element count fits u32")));
-                emitted[i] = Some(el.emit(&mut asm)?);
+                // an element's own checks do not know where it is written
+                emitted[i] = Some(
+                    el.emit(&mut asm)
+                        .map_err(|e| locate(e, &flat_elements[i].spec.loc))?,
+                );
             }
         }
     }
@@ -180,7 +189,7 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
             let mff = DMatrix::from_fn(nf, nf, |i, j| m6[(free[i], free[j])]);
             let inv = mff.clone().try_inverse().ok_or_else(|| {
                 Error::input(
-                    Location::None,
+                    flat_bodies[b.id.index()].spec.loc.clone(),
                     format!("the mass matrix of body '{}' is singular", b.name),
                 )
             })?;
@@ -765,10 +774,10 @@ fn build_settings(spec: &Spec, scopes: &Scopes) -> Result<Settings, Error> {
                 None => Ok(default),
                 Some(e) => {
                     let v = scopes.eval(root, e)?;
-                    if v <= 0.0 {
+                    if !(v > 0.0 && v.is_finite()) {
                         return Err(Error::input(
                             e.loc.clone(),
-                            format!("{what} must be positive (found {v})"),
+                            format!("{what} must be a positive number (found {v})"),
                         ));
                     }
                     Ok(v)
@@ -788,9 +797,26 @@ fn build_settings(spec: &Spec, scopes: &Scopes) -> Result<Settings, Error> {
             )
         })?,
     };
+    let duration = positive(s.duration.as_ref(), 10.0, "duration")?;
+    let output_rate = positive(s.output_rate.as_ref(), 100.0, "output_rate")?;
+    if let Err(m) = crate::model::check_output_rows(duration, output_rate) {
+        // the larger of the two is the one typed wrong, most likely
+        let at = match (&s.duration, &s.output_rate) {
+            (Some(d), Some(r)) => {
+                if duration > output_rate {
+                    d
+                } else {
+                    r
+                }
+            }
+            (Some(e), None) | (None, Some(e)) => e,
+            (None, None) => unreachable!("the defaults give 1001 rows"),
+        };
+        return Err(Error::input(at.loc.clone(), m));
+    }
     Ok(Settings {
-        duration: positive(s.duration.as_ref(), 10.0, "duration")?,
-        output_rate: positive(s.output_rate.as_ref(), 100.0, "output_rate")?,
+        duration,
+        output_rate,
         method,
         rtol: positive(s.rtol.as_ref(), 1e-6, "rtol")?,
         atol: positive(s.atol.as_ref(), 1e-9, "atol")?,
@@ -840,6 +866,17 @@ fn build_initial(
         }
     }
     Ok(out)
+}
+
+/// An input error without a location is given `loc` (the model-file item it came from).
+fn locate(e: Error, loc: &Location) -> Error {
+    match e {
+        Error::Input(mut d) if matches!(d.location, Location::None) => {
+            d.location = loc.clone();
+            Error::Input(d)
+        }
+        other => other,
+    }
 }
 
 /// Where the ground is, for messages: a body reference's name.

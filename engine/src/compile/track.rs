@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use crate::diag::{Error, Location};
+use crate::diag::Error;
 use crate::expr::Graph;
 use crate::mechanics::track_input::TrackNodes;
 use crate::spec::{Spec, TrackSourceSpec};
@@ -14,6 +14,11 @@ use crate::track::spectra::{SPECTRUM_NAMES, Spectrum, TableSpectrum};
 use crate::track::synthesis::SynthesisOptions;
 
 use super::scope::Scopes;
+
+/// Most samples of a synthetic track: 10⁷ (2500 km at the default 0.25 m). The synthesis
+/// holds each channel and its spectrum in memory (about 16 bytes a sample each, several
+/// channels), so a length or step typed in the wrong unit is refused before it is allocated.
+const MAX_TRACK_SAMPLES: f64 = 1e7;
 
 /// Build the track inputs of a model.
 pub(super) fn build(
@@ -90,11 +95,23 @@ pub(super) fn build(
                     Some(WavelengthBand::new(lo, hi).map_err(|m| Error::input(b.loc.clone(), m))?)
                 }
             };
+            let length_v = positive(length.as_ref(), "length")?;
+            let dx_v = dx.as_ref().map_or(Ok(0.25), |e| positive(Some(e), "dx"))?;
+            let samples = length_v / dx_v;
+            if !(samples <= MAX_TRACK_SAMPLES) {
+                let at = length.as_ref().map_or(t.loc.clone(), |e| e.loc.clone());
+                return Err(Error::input(
+                    at,
+                    format!(
+                        "a synthetic track of length {length_v} m at dx {dx_v} m has {samples:.3e} samples; at most {MAX_TRACK_SAMPLES:.0e} are allowed (are the units metres?)"
+                    ),
+                ));
+            }
             TrackSource::Synthetic {
                 spectrum,
                 synthesis: SynthesisOptions {
-                    length: positive(length.as_ref(), "length")?,
-                    dx: dx.as_ref().map_or(Ok(0.25), |e| positive(Some(e), "dx"))?,
+                    length: length_v,
+                    dx: dx_v,
                     band,
                     seed: seed_v as u64,
                     start: 0.0,
@@ -126,7 +143,6 @@ pub(super) fn build(
             v
         }
     };
-    let _ = Location::None;
     Ok(TrackNodes::new(
         g,
         &Arc::new(rails),

@@ -11,7 +11,7 @@ use super::conicity::{
     ConicityMethod, ConicityPoint, DeltaRConvention, DeltaRFunction, equivalent_conicity,
 };
 use super::geometry::{ContactGeometry, ContactSetup, LEFT, RIGHT, RailPosition, SIDE_NAMES};
-use super::profile::{FitOptions, RailProfile, WheelProfile};
+use super::profile::{DEFAULT_MAX_ANGLE_DEG, FitOptions, RailProfile, WheelProfile};
 use super::profile_io::{ProfileFormat, ReadOptions, read_rail_with, read_wheel_with};
 use super::table::{ContactTable, LateralGrid};
 use crate::diag::{Error, Location};
@@ -133,6 +133,9 @@ impl Default for ProfileOptions {
     }
 }
 
+/// Largest crown radius of a knife-edge rail [m] (rail crowns are 0.3 m at most).
+const MAX_KNIFE_EDGE_RADIUS: f64 = 1.0;
+
 /// The parameter of an analytic profile written `name(value)`, e.g. `cone(0.05)`.
 fn analytic_parameter(s: &str, name: &str) -> Option<f64> {
     let inner = s
@@ -154,6 +157,16 @@ impl ProfileOptions {
             // a pure cone of conicity λ, ±60 mm about the taping line (analytic checks)
             ProfileSource::Named(n) if analytic_parameter(n, "cone").is_some() => {
                 let lambda = analytic_parameter(n, "cone").unwrap_or_default();
+                // a steeper cone has no running band at all (its grid would be empty)
+                let steepest = FitOptions::wheel().max_angle.tan();
+                if lambda >= steepest {
+                    return Err(Error::input(
+                        Location::None,
+                        format!(
+                            "{n}: the conicity must be below {steepest:.2} (tan {DEFAULT_MAX_ANGLE_DEG}°, the steepest running surface)"
+                        ),
+                    ));
+                }
                 Ok(WheelProfile::cone(lambda, -0.060, 0.060))
             }
             ProfileSource::Named(n) => Err(Error::input(
@@ -177,9 +190,20 @@ impl ProfileOptions {
             ProfileSource::Named(n) if n == "54E1" => Ok(RailProfile::rail_54e1()),
             ProfileSource::Named(n) if n == "60E1" => Ok(RailProfile::rail_60e1()),
             // a knife-edge rail with a crown of radius ρ [m] (analytic checks)
-            ProfileSource::Named(n) if analytic_parameter(n, "knife_edge").is_some() => Ok(
-                RailProfile::knife_edge(analytic_parameter(n, "knife_edge").unwrap_or_default()),
-            ),
+            ProfileSource::Named(n) if analytic_parameter(n, "knife_edge").is_some() => {
+                let rho = analytic_parameter(n, "knife_edge").unwrap_or_default();
+                // the crown is drawn every 0.01 mm: a radius in mm instead of m would
+                // allocate billions of points
+                if rho > MAX_KNIFE_EDGE_RADIUS {
+                    return Err(Error::input(
+                        Location::None,
+                        format!(
+                            "{n}: the crown radius is in metres and at most {MAX_KNIFE_EDGE_RADIUS} m"
+                        ),
+                    ));
+                }
+                Ok(RailProfile::knife_edge(rho))
+            }
             ProfileSource::Named(n) => Err(Error::input(
                 Location::None,
                 format!("'{n}' is a wheel profile; built-in rail profiles: 54E1, 60E1"),

@@ -794,8 +794,27 @@ fn dedup(pts: &ProfilePoints) -> Result<ProfilePoints, Error> {
             ),
         ));
     }
+    // the profile is resampled every 0.05–0.1 mm over its width: a coordinate in the wrong unit
+    // (µm, or a SIMPACK length unit off by powers of ten) would allocate a gigantic grid
+    for (k, p) in out.points.iter().enumerate() {
+        if !(p[0].abs() <= MAX_PROFILE_EXTENT && p[1].abs() <= MAX_PROFILE_EXTENT) {
+            return Err(Error::input(
+                out.location(k),
+                format!(
+                    "profile point ({}, {}) mm lies more than {} mm from the profile's origin: profiles span some 150 mm (is the length unit mm?)",
+                    p[0] * 1e3,
+                    p[1] * 1e3,
+                    MAX_PROFILE_EXTENT * 1e3
+                ),
+            ));
+        }
+    }
     Ok(out)
 }
+
+/// Largest distance of a profile point from the profile's origin [m] (wheel and rail profiles
+/// are some 150 mm wide).
+pub const MAX_PROFILE_EXTENT: f64 = 1.0;
 
 fn nearest(p: &[[f64; 2]], x: f64) -> usize {
     (0..p.len())

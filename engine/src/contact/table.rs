@@ -20,6 +20,11 @@ use crate::diag::{Error, Location};
 use crate::output::{push_f64, write_atomic};
 use crate::textdata::Table;
 
+/// Most positions of a lateral grid: 10⁵ (±50 mm in 1 µm steps). Each position is a contact
+/// search and a row of every column, so a range or step typed in the wrong unit is refused
+/// before the table is allocated.
+pub const MAX_LATERAL_POSITIONS: f64 = 1e5;
+
 /// A uniform grid of lateral displacements.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LateralGrid {
@@ -50,6 +55,14 @@ impl LateralGrid {
             )));
         }
         let k = (max - min) / step;
+        if !(k < MAX_LATERAL_POSITIONS) {
+            return Err(bad(format!(
+                "lateral range {} … {} mm in steps of {} mm has {k:.3e} positions; at most {MAX_LATERAL_POSITIONS:.0e} are allowed (are the units metres?)",
+                min * 1e3,
+                max * 1e3,
+                step * 1e3
+            )));
+        }
         if (k - k.round()).abs() > 1e-6 {
             return Err(bad(format!(
                 "lateral range {} … {} mm is not a whole number of {} mm steps",
