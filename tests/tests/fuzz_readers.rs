@@ -92,6 +92,47 @@ const TOKENS: &[&[u8]] = &[
     b"12345.678",
 ];
 
+/// Keys of model files, data-file headers and configurations whose values size grids, tables,
+/// runs and loops: inserted with a token as their value.
+const KEYS: &[&str] = &[
+    "duration",
+    "output_rate",
+    "max_step",
+    "rtol",
+    "atol",
+    "length",
+    "dx",
+    "taper",
+    "start",
+    "half_base",
+    "seed",
+    "band",
+    "y_max",
+    "y_step",
+    "inclination",
+    "gauge",
+    "flange_back",
+    "radius",
+    "speed",
+    "spin",
+    "friction",
+    "mass",
+    "position",
+    "wheel",
+    "rail",
+    "window_m",
+    "step_m",
+    "lowpass_hz",
+    "lowpass_order",
+    "segment_s",
+    "peak_count",
+    "units.len.f",
+    "shift.y",
+    "bound.y.min",
+    "XYPoints",
+    "ColumnDef",
+];
+
 /// Far deeper nesting than any file needs, to find recursion without a limit.
 fn deep_nesting(open: u8, n: usize) -> Vec<u8> {
     vec![open; n]
@@ -125,6 +166,8 @@ enum Mutation {
     /// Replace the value after the k-th `key:` / `key =` / `key ` separator.
     ReplaceValue(Pick, Pick),
     DeleteRange(Pick, u16),
+    /// Insert a line `key<sep>token` after a line, with that line's indentation.
+    InsertKey(Pick, Pick, Pick, u8),
     InsertDeep(Pick, u8, u16),
     Truncate(Pick),
 }
@@ -142,6 +185,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         1 => (pick(), 1u16..200).prop_map(|(a, n)| Mutation::DeleteRange(a, n)),
         1 => (pick(), 0u8..4, 1u16..3000).prop_map(|(a, k, n)| Mutation::InsertDeep(a, k, n)),
         1 => pick().prop_map(Mutation::Truncate),
+        3 => (pick(), pick(), pick(), 0u8..3).prop_map(|(l, k, t, sep)| Mutation::InsertKey(l, k, t, sep)),
     ]
 }
 
@@ -271,6 +315,25 @@ fn apply(text: &mut Vec<u8>, m: &Mutation) {
             text.splice(p..p, deep_nesting(open, usize::from(*len)));
         }
         Mutation::Truncate(at) => text.truncate(at.index(n + 1)),
+        Mutation::InsertKey(l, k, t, sep) => {
+            let lines = line_ranges(text);
+            let (indent, at) = match lines.get(l.index(lines.len().max(1))) {
+                Some(&(s, e)) => {
+                    let w = text[s..e].iter().take_while(|&&b| b == b' ').count();
+                    (w, e)
+                }
+                None => (0, n),
+            };
+            let mut line = vec![b' '; indent];
+            line.extend_from_slice(KEYS[k.index(KEYS.len())].as_bytes());
+            line.extend_from_slice([&b": "[..], b" ", b" = "][usize::from(*sep) % 3]);
+            line.extend(token(t));
+            line.push(b'\n');
+            if at > 0 && text.get(at - 1) != Some(&b'\n') {
+                line.insert(0, b'\n');
+            }
+            text.splice(at..at, line);
+        }
         _ => {}
     }
 }
@@ -931,6 +994,13 @@ fn mutations_change_the_text() {
     let mut t = text.clone();
     apply(&mut t, &Mutation::Truncate(nth(0, text.len() + 1)));
     assert!(t.is_empty());
+    let mut t = text.clone();
+    let y = KEYS.iter().position(|k| *k == "y_step").unwrap();
+    apply(
+        &mut t,
+        &Mutation::InsertKey(nth(1, 3), nth(y, KEYS.len()), nth(k, TOKENS.len()), 0),
+    );
+    assert_eq!(t, b"a: 1\nb: 2.5e3\ny_step: 1e308\nc: [x, y]\n");
     assert_eq!(number_ranges(b"x -1.5e-3, 7"), vec![(2, 9), (11, 12)]);
 }
 

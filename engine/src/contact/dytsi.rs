@@ -211,17 +211,32 @@ impl RsgeoTable {
             ));
         }
         // a uniform grid, increasing
+        // a wheelset's lateral displacement is tens of mm: beyond ±1 m the grid (whose
+        // positions are y_0 + i·step) loses its step to rounding
+        if let Some(i) = t.y.iter().position(|v| !(v.abs() <= 1.0)) {
+            return Err(at(
+                t.row_lines[i],
+                1,
+                format!(
+                    "lateral displacement {} m lies outside ±1 m (is the unit m?)",
+                    t.y[i]
+                ),
+            ));
+        }
         let step = (t.y[n - 1] - t.y[0]) / (n - 1) as f64;
-        if step.is_nan() || step <= 0.0 {
+        if !(step >= super::table::MIN_TABLE_STEP) {
             return Err(at(
                 t.row_lines[1],
                 1,
-                "the lateral displacement (first column) must increase".into(),
+                format!(
+                    "the lateral displacement (first column) must increase in steps of at least {} m",
+                    super::table::MIN_TABLE_STEP
+                ),
             ));
         }
         for (i, (&y, &line)) in t.y.iter().zip(&t.row_lines).enumerate() {
             let expect = t.y[0] + step * i as f64;
-            if (y - expect).abs() > 1e-3 * step {
+            if !((y - expect).abs() <= 1e-3 * step) {
                 let col = fields(text.lines().nth(line - 1).unwrap_or(""))
                     .first()
                     .map_or(1, |x| x.0);

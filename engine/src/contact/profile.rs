@@ -626,6 +626,17 @@ impl RailProfile {
         let band = &outline_rot[i0..=i1];
         let (lo, hi) = (band[0][0], band[band.len() - 1][0]);
         let height = match (&pieces_rot, &clean) {
+            (Some(_), _) if !(hi - lo >= 0.005) => {
+                // inclined far enough, the head offers no running surface to grid
+                return Err(Error::input(
+                    Location::None,
+                    format!(
+                        "rail {}: inclined by {inclination} rad, its running surface is only {:.2} mm wide",
+                        self.name,
+                        (hi - lo) * 1e3
+                    ),
+                ));
+            }
             (Some(pr), _) => {
                 let g = GridFunction::sample_range(lo, hi, fit.spacing, |v| {
                     let [z, d1, d2] = eval_pieces(pr, v);

@@ -63,6 +63,14 @@ impl LateralGrid {
                 step * 1e3
             )));
         }
+        if k.round() < 1.0 {
+            return Err(bad(format!(
+                "lateral range {} … {} mm is shorter than one {} mm step: a table needs two positions",
+                min * 1e3,
+                max * 1e3,
+                step * 1e3
+            )));
+        }
         if (k - k.round()).abs() > 1e-6 {
             return Err(bad(format!(
                 "lateral range {} … {} mm is not a whole number of {} mm steps",
@@ -467,17 +475,31 @@ impl ContactTable {
                 "a contact table needs at least 2 rows",
             ));
         }
+        // a wheelset's lateral displacement is tens of mm: beyond ±1 m the grid (whose
+        // positions are y_min + i·step) loses its step to rounding
+        if let Some(i) = y.iter().position(|v| !(v.abs() <= 1.0)) {
+            return Err(Error::input(
+                Location::line(path, t.row_lines[i]),
+                format!(
+                    "y_mm {} lies outside ±1000 mm (is the unit mm?)",
+                    y[i] * 1e3
+                ),
+            ));
+        }
         // the grid must be uniform
         let step = (y[y.len() - 1] - y[0]) / (y.len() - 1) as f64;
-        if step.is_nan() || step <= 0.0 {
+        if !(step >= MIN_TABLE_STEP) {
             return Err(Error::input(
                 Location::line(path, t.row_lines[1]),
-                "y_mm must increase",
+                format!(
+                    "y_mm must increase in steps of at least {} mm",
+                    MIN_TABLE_STEP * 1e3
+                ),
             ));
         }
         for (i, v) in y.iter().enumerate() {
             let expect = y[0] + step * i as f64;
-            if (v - expect).abs() > 1e-3 * step {
+            if !((v - expect).abs() <= 1e-3 * step) {
                 return Err(Error::input(
                     Location::line(path, t.row_lines[i]),
                     format!(
@@ -558,6 +580,9 @@ impl ContactTable {
         })
     }
 }
+
+/// Smallest lateral step of a contact table read from a file [m] (1 nm; tables use 0.1 mm).
+pub const MIN_TABLE_STEP: f64 = 1e-9;
 
 /// Contact points that move less than this on the wheel between two grid points are never
 /// called a jump [m].
