@@ -364,7 +364,8 @@ fn tree() -> &'static Tree {
     TREE.get_or_init(|| {
         // under the target directory (not a temporary directory that disappears): the input a
         // crash leaves behind is the last file written there
-        let root = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fuzz-{}", std::process::id()));
+        let root =
+            Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fuzz-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&root);
         copy_dir(&repo_path("models"), &root.join("models"));
         copy_dir(
@@ -511,7 +512,8 @@ fn fuzz(r: &Reader, default_cases: u32) {
         max_shrink_iters: 2000,
         ..Config::default()
     };
-    let mut runner = TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &key));
+    let mut runner =
+        TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &key));
     let failures = tree.root.join("failures");
     let strategy = (pick(), prop::collection::vec(mutation(), 1..5));
     let t0 = Instant::now();
@@ -534,7 +536,11 @@ fn fuzz(r: &Reader, default_cases: u32) {
                 seed_path.file_name().unwrap().to_string_lossy()
             ));
             std::fs::write(&keep, &bytes).unwrap();
-            return Err(TestCaseError::fail(format!("{}: {msg} (input kept in {})", r.name, keep.display())));
+            return Err(TestCaseError::fail(format!(
+                "{}: {msg} (input kept in {})",
+                r.name,
+                keep.display()
+            )));
         }
         Ok(())
     });
@@ -642,8 +648,14 @@ fn contact_of(wheel: Option<&Path>, rail: Option<&Path>) -> Result<(), Error> {
     use engine::contact::command::{ProfileOptions, ProfileSource};
     use engine::contact::geometry::ContactGeometry;
     use engine::contact::table::{ContactTable, LateralGrid};
-    let w = wheel.map_or_else(|| ProfileSource::Named("S1002".into()), |p| ProfileSource::File(p.into()));
-    let r = rail.map_or_else(|| ProfileSource::Named("54E1".into()), |p| ProfileSource::File(p.into()));
+    let w = wheel.map_or_else(
+        || ProfileSource::Named("S1002".into()),
+        |p| ProfileSource::File(p.into()),
+    );
+    let r = rail.map_or_else(
+        || ProfileSource::Named("54E1".into()),
+        |p| ProfileSource::File(p.into()),
+    );
     let opts = ProfileOptions {
         wheel: [w.clone(), w],
         rail: [r.clone(), r],
@@ -665,7 +677,10 @@ fn wheel_reader() -> Reader {
         ],
         numerical: false,
         read: |p| {
-            engine::contact::profile_io::read_wheel(p, engine::contact::profile_io::ProfileFormat::Auto)?;
+            engine::contact::profile_io::read_wheel(
+                p,
+                engine::contact::profile_io::ProfileFormat::Auto,
+            )?;
             // the contact search's errors concern the pair of profiles and the lateral range
             // (as `engine contact` reports them): only the absence of panics is checked there
             let _ = contact_of(Some(p), None);
@@ -686,7 +701,10 @@ fn rail_reader() -> Reader {
         ],
         numerical: false,
         read: |p| {
-            engine::contact::profile_io::read_rail(p, engine::contact::profile_io::ProfileFormat::Auto)?;
+            engine::contact::profile_io::read_rail(
+                p,
+                engine::contact::profile_io::ProfileFormat::Auto,
+            )?;
             let _ = contact_of(None, Some(p));
             Ok(())
         },
@@ -694,7 +712,9 @@ fn rail_reader() -> Reader {
 }
 
 fn delta_r_reader() -> Reader {
-    use engine::contact::conicity::{ConicityMethod, DeltaRConvention, DeltaRFunction, equivalent_conicity};
+    use engine::contact::conicity::{
+        ConicityMethod, DeltaRConvention, DeltaRFunction, equivalent_conicity,
+    };
     let mut seeds: Vec<PathBuf> = (1..=9)
         .map(|k| PathBuf::from(format!("validation/data/en15302/E{k}_delta_r.csv")))
         .filter(|p| repo_path(&p.to_string_lossy()).exists())
@@ -726,8 +746,7 @@ fn contact_table_reader() -> Reader {
         numerical: false,
         read: |p| {
             let t = engine::contact::table::ContactTable::read_csv(p)?;
-            let c = engine::contact::columns::TableColumns::new(&t);
-            let _ = c;
+            evaluate(&engine::contact::columns::TableColumns::new(&t));
             Ok(())
         },
     }
@@ -740,15 +759,42 @@ fn dytsi_reader() -> Reader {
         numerical: false,
         read: |p| {
             let t = engine::contact::dytsi::RsgeoTable::read(p)?;
-            let _ = t.columns();
+            evaluate(&t.columns());
             Ok(())
         },
     }
 }
 
+/// Evaluate a table's columns as the wheel–rail element does, inside and beyond its range
+/// (where an index past the end of the columns would panic).
+fn evaluate(c: &engine::contact::columns::TableColumns) {
+    use engine::expr::{TableFn, TableKind};
+    let (lo, hi) = c.y_range;
+    for y in [
+        lo,
+        hi,
+        0.5 * (lo + hi),
+        lo - 1e-3,
+        hi + 1e-3,
+        f64::NAN,
+        1e300,
+        -1e300,
+    ] {
+        for col in [&c.roll, &c.z, &c.radius[0], &c.gamma[1]] {
+            for kind in [TableKind::Value, TableKind::D1] {
+                let _ = col.eval(y, kind);
+            }
+        }
+    }
+}
+
 /// Short synthetic channels holding every name a configuration refers to.
 fn channels_for(cfg: &engine::analysis::AnalysisConfig) -> engine::analysis::Channels {
-    let mut names: Vec<String> = cfg.channel_references().iter().map(|(n, _)| (*n).to_string()).collect();
+    let mut names: Vec<String> = cfg
+        .channel_references()
+        .iter()
+        .map(|(n, _)| (*n).to_string())
+        .collect();
     names.sort();
     names.dedup();
     let n = 400;
@@ -801,7 +847,9 @@ fn write_generated_seeds() {
     DONE.get_or_init(|| {
         let root = &tree().root;
         // .whl: X from the flange back (taping line at 70 mm), Y the radius increase
-        let csv = engine::textdata::Table::read(&repo_path("models/profiles/S1002_sampled_0p1mm.csv")).unwrap();
+        let csv =
+            engine::textdata::Table::read(&repo_path("models/profiles/S1002_sampled_0p1mm.csv"))
+                .unwrap();
         let js = csv.find_column("S_mm").unwrap();
         let jf = csv.find_column("F_mm").unwrap();
         let mut whl = String::from("Format=MiniProf\nColumnDef=X,Y\nXYPoints=");
@@ -812,7 +860,9 @@ fn write_generated_seeds() {
         }
         std::fs::write(root.join("models/profiles/fuzz_seed_S1002.whl"), whl).unwrap();
         // contact table of S1002 on 54E1 on a coarse grid
-        let setup = engine::contact::command::ProfileOptions::default().setup().unwrap();
+        let setup = engine::contact::command::ProfileOptions::default()
+            .setup()
+            .unwrap();
         let g = engine::contact::geometry::ContactGeometry::new(&setup).unwrap();
         let grid = engine::contact::table::LateralGrid::new(-0.008, 0.008, 0.0005).unwrap();
         let t = engine::contact::table::ContactTable::compute(&g, &grid).unwrap();
@@ -820,13 +870,19 @@ fn write_generated_seeds() {
         // analysis sections
         for (model, out) in [
             ("models/corail.yaml", "fuzz_seed_analysis_corail.yaml"),
-            ("models/manchester_vehicle1.yaml", "fuzz_seed_analysis_manchester.yaml"),
+            (
+                "models/manchester_vehicle1.yaml",
+                "fuzz_seed_analysis_manchester.yaml",
+            ),
         ] {
             let text = std::fs::read_to_string(repo_path(model)).unwrap();
             std::fs::write(root.join("models").join(out), analysis_section(&text)).unwrap();
         }
         let spec = engine::load::yaml::load(&repo_path("models/examples/wheelset.yaml")).unwrap();
-        let cfg = spec.analysis.expect("the wheelset has an analysis section").value;
+        let cfg = spec
+            .analysis
+            .expect("the wheelset has an analysis section")
+            .value;
         std::fs::write(
             root.join("models/fuzz_seed_analysis_wheelset.json"),
             serde_json::to_string_pretty(&cfg).unwrap(),
@@ -947,7 +1003,9 @@ fn fuzz_corpus_replays_without_panic() {
         collect(&dir, &mut files);
         for f in files {
             let rel = f.strip_prefix(&dir).unwrap();
-            if rel.to_string_lossy().ends_with(".txt") || rel.file_name().is_some_and(|n| n == "README.md") {
+            if rel.to_string_lossy().ends_with(".txt")
+                || rel.file_name().is_some_and(|n| n == "README.md")
+            {
                 continue;
             }
             let dest = tree().root.join(rel);
@@ -986,7 +1044,10 @@ fn mutations_change_the_text() {
     assert_eq!(t, b"b: 2.5e3\nc: [x, y]\n");
     let mut t = text.clone();
     let k = TOKENS.iter().position(|t| *t == b"1e308").unwrap();
-    apply(&mut t, &Mutation::ReplaceNumber(nth(1, 2), nth(k, TOKENS.len())));
+    apply(
+        &mut t,
+        &Mutation::ReplaceNumber(nth(1, 2), nth(k, TOKENS.len())),
+    );
     assert_eq!(t, b"a: 1\nb: 1e308\nc: [x, y]\n");
     let mut t = text.clone();
     apply(&mut t, &Mutation::SwapLines(nth(0, 3), nth(2, 3)));

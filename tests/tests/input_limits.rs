@@ -36,10 +36,18 @@ fn a_huge_duration_or_output_rate_is_refused_with_the_limit() {
     let m = base.replace("  duration: 3\n", "  duration: 1e9\n");
     assert_input_error(&m, line_of(&m, "duration: 1e9"), &["1000000000", "1e7"]);
     let m = base.replace("  output_rate: 500\n", "  output_rate: 2e12\n");
-    assert_input_error(&m, line_of(&m, "output_rate: 2e12"), &["2000000000000", "1e7"]);
+    assert_input_error(
+        &m,
+        line_of(&m, "output_rate: 2e12"),
+        &["2000000000000", "1e7"],
+    );
     // not an integration failure: an input error before the run
     let m = base.replace("  output_rate: 500\n", "  output_rate: 1e308\n");
-    assert_input_error(&m, line_of(&m, "output_rate: 1e308"), &["output rows", "1e7"]);
+    assert_input_error(
+        &m,
+        line_of(&m, "output_rate: 1e308"),
+        &["output rows", "1e7"],
+    );
     // infinities are not durations
     let m = base.replace("  duration: 3\n", "  duration: 1e308 * 10\n");
     assert_input_error(&m, line_of(&m, "duration: 1e308"), &["inf"]);
@@ -56,9 +64,17 @@ fn a_huge_synthetic_track_is_refused_with_the_limit() {
     let old = "  length: 1750 + 2 * (a + c) + 1";
     assert!(base.contains(old));
     let m = base.replace(old, "  length: 1e9");
-    assert_input_error(&m, line_of(&m, "length: 1e9"), &["1000000000", "samples", "1e7"]);
+    assert_input_error(
+        &m,
+        line_of(&m, "length: 1e9"),
+        &["1000000000", "samples", "1e7"],
+    );
     let m = base.replace("  dx: 0.25 ", "  dx: 1e-9 ");
-    assert_input_error(&m, line_of(&m, "length: 1750"), &["0.000000001", "samples", "1e7"]);
+    assert_input_error(
+        &m,
+        line_of(&m, "length: 1750"),
+        &["0.000000001", "samples", "1e7"],
+    );
 }
 
 #[test]
@@ -80,9 +96,17 @@ fn a_huge_lateral_contact_grid_is_refused_with_the_limit() {
 fn analytic_profiles_out_of_range_are_refused() {
     let base = shipped("models/examples/wheelset.yaml");
     let m = base.replace("wheel: S1002 ", "wheel: cone(1e9) ");
-    assert_input_error(&m, line_of(&m, "type: wheel_rail") - 1, &["cone(1e9)", "below"]);
+    assert_input_error(
+        &m,
+        line_of(&m, "type: wheel_rail") - 1,
+        &["cone(1e9)", "below"],
+    );
     let m = base.replace("rail: 54E1 ", "rail: knife_edge(300) ");
-    assert_input_error(&m, line_of(&m, "type: wheel_rail") - 1, &["knife_edge(300)", "at most 1 m"]);
+    assert_input_error(
+        &m,
+        line_of(&m, "type: wheel_rail") - 1,
+        &["knife_edge(300)", "at most 1 m"],
+    );
 }
 
 #[test]
@@ -101,18 +125,21 @@ fn a_profile_in_the_wrong_unit_is_refused_at_its_line() {
     let p = dir.path().join("rail_um.csv");
     std::fs::write(&p, csv).unwrap();
     let t0 = Instant::now();
-    let e = engine::contact::profile_io::read_rail(&p, engine::contact::profile_io::ProfileFormat::Auto)
-        .and_then(|r| {
-            r.place(
-                (1.0_f64 / 20.0).atan(),
-                engine::contact::profile::RailPlacement::Gauge {
-                    half_gauge: 0.7175,
-                    depth: 0.014,
-                },
-                &engine::contact::profile::FitOptions::rail(),
-            )
-        })
-        .unwrap_err();
+    let e = engine::contact::profile_io::read_rail(
+        &p,
+        engine::contact::profile_io::ProfileFormat::Auto,
+    )
+    .and_then(|r| {
+        r.place(
+            (1.0_f64 / 20.0).atan(),
+            engine::contact::profile::RailPlacement::Gauge {
+                half_gauge: 0.7175,
+                depth: 0.014,
+            },
+            &engine::contact::profile::FitOptions::rail(),
+        )
+    })
+    .unwrap_err();
     assert!(t0.elapsed().as_secs() < 10);
     let msg = e.to_string();
     assert_eq!(e.exit_code(), 2, "{msg}");
@@ -164,7 +191,11 @@ fn the_safety_evaluation_at_an_extreme_speed_ends_with_an_error() {
     for speed in [1e6, 1e12, 1e300] {
         let t0 = Instant::now();
         let e = analyze(&ch, &cfg(speed)).unwrap_err();
-        assert!(t0.elapsed().as_secs() < 10, "speed {speed}: {:?}", t0.elapsed());
+        assert!(
+            t0.elapsed().as_secs() < 10,
+            "speed {speed}: {:?}",
+            t0.elapsed()
+        );
         let msg = e.to_string();
         assert_eq!(e.exit_code(), 2, "{msg}");
         assert!(msg.contains("windows") && msg.contains("1e7"), "{msg}");
