@@ -9,6 +9,7 @@
 //! `FUZZ_SEED=S` changes the random sequence. Inputs that ever failed are kept in
 //! `tests/fuzz_corpus/<reader>/` and replayed by `fuzz_corpus_replays_without_panic`.
 
+use std::fmt::Write as _;
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -854,9 +855,9 @@ fn write_generated_seeds() {
         let jf = csv.find_column("F_mm").unwrap();
         let mut whl = String::from("Format=MiniProf\nColumnDef=X,Y\nXYPoints=");
         let pts: Vec<_> = csv.rows.iter().step_by(5).collect();
-        whl.push_str(&format!("{}\n\n", pts.len()));
+        let _ = write!(whl, "{}\n\n", pts.len());
         for r in pts {
-            whl.push_str(&format!("{:.4} {:.4}\n", r[js] + 70.0, r[jf]));
+            let _ = writeln!(whl, "{:.4} {:.4}", r[js] + 70.0, r[jf]);
         }
         std::fs::write(root.join("models/profiles/fuzz_seed_S1002.whl"), whl).unwrap();
         // contact table of S1002 on 54E1 on a coarse grid

@@ -13,9 +13,8 @@ fn shipped(rel: &str) -> String {
 /// The error of a model text: an input error at `line` whose message holds every word.
 fn assert_input_error(text: &str, line: usize, words: &[&str]) {
     let t0 = Instant::now();
-    let e = match compile_text(text) {
-        Ok(_) => panic!("the model was accepted"),
-        Err(e) => e,
+    let Err(e) = compile_text(text) else {
+        panic!("the model was accepted")
     };
     assert!(t0.elapsed().as_secs() < 10, "took {:?}", t0.elapsed());
     let msg = e.to_string();
@@ -182,7 +181,7 @@ fn the_safety_evaluation_at_an_extreme_speed_ends_with_an_error() {
             }],
             distance_channel: None,
             speed: Some(speed),
-            settings: Default::default(),
+            settings: engine::analysis::safety::SafetySettings::default(),
         }),
         ..AnalysisConfig::default()
     };
