@@ -840,6 +840,29 @@ fn analysis_reader() -> Reader {
     }
 }
 
+/// The corail model's `analysis:` section (PSDs, comfort and safety on named channels).
+fn corail_analysis() -> &'static engine::analysis::AnalysisConfig {
+    static CFG: OnceLock<engine::analysis::AnalysisConfig> = OnceLock::new();
+    CFG.get_or_init(|| {
+        let spec = engine::load::yaml::load(&repo_path("models/corail.yaml")).unwrap();
+        spec.analysis.expect("corail has an analysis section").value
+    })
+}
+
+fn channels_reader() -> Reader {
+    Reader {
+        name: "channels",
+        seeds: vec!["models/fuzz_seed_channels.csv".into()],
+        numerical: true,
+        read: |p| {
+            let ch = engine::analysis::Channels::read(p)?;
+            // as `engine analyze` runs on it; the analysis's errors carry no position
+            let _ = engine::analysis::analyze(&ch, corail_analysis());
+            Ok(())
+        },
+    }
+}
+
 /// Seeds that the repository does not ship as files: a wheel in MiniProf `.whl`, a contact
 /// table as `engine contact` writes it, and the `analysis:` sections of models as
 /// configuration files.
@@ -868,6 +891,21 @@ fn write_generated_seeds() {
         let grid = engine::contact::table::LateralGrid::new(-0.008, 0.008, 0.0005).unwrap();
         let t = engine::contact::table::ContactTable::compute(&g, &grid).unwrap();
         std::fs::write(root.join("models/fuzz_seed_contact_table.csv"), t.to_csv()).unwrap();
+        // `channels.csv` of a run with every channel the corail analysis names
+        let ch = channels_for(corail_analysis());
+        let mut csv = String::from("time [s]");
+        for n in &ch.names {
+            let _ = write!(csv, ",{n} [N]");
+        }
+        csv.push('\n');
+        for (i, t) in ch.time.iter().enumerate() {
+            let _ = write!(csv, "{t}");
+            for d in &ch.data {
+                let _ = write!(csv, ",{}", d[i]);
+            }
+            csv.push('\n');
+        }
+        std::fs::write(root.join("models/fuzz_seed_channels.csv"), csv).unwrap();
         // analysis sections
         for (model, out) in [
             ("models/corail.yaml", "fuzz_seed_analysis_corail.yaml"),
@@ -924,6 +962,7 @@ fn all_readers() -> Vec<Reader> {
         contact_table_reader(),
         dytsi_reader(),
         analysis_reader(),
+        channels_reader(),
     ]
 }
 
@@ -986,6 +1025,11 @@ fn fuzz_dytsi_tables() {
 #[test]
 fn fuzz_analysis_configs() {
     fuzz_reader("analysis_config", 1000);
+}
+
+#[test]
+fn fuzz_channels() {
+    fuzz_reader("channels", 300);
 }
 
 // ---------------------------------------------------------------------------------------------

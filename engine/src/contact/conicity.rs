@@ -344,7 +344,12 @@ impl DeltaRFunction {
         if self.orbit(hi).is_ok() {
             return hi;
         }
-        while hi - lo > 1e-7 {
+        // bisection to 0.1 µm: a bounded number of halvings for any finite range (an infinite
+        // one would never shrink)
+        for _ in 0..2100 {
+            if !(hi - lo > 1e-7) {
+                break;
+            }
             let mid = 0.5 * (lo + hi);
             if self.orbit(mid).is_ok() {
                 lo = mid;

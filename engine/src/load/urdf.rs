@@ -146,6 +146,12 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
             .cloned()
             .unwrap_or_else(|| Location::file(&src.path))
     };
+    // the third-party parser below gives no positions: what it would refuse most often (an
+    // attribute that is not a number or a vector of three, a joint without its type, parent or
+    // child) is found here first, with its position
+    for n in root_el.descendants().filter(roxmltree::Node::is_element) {
+        check_element(src, n)?;
+    }
     // a third-party parser: a panic inside it is reported as bad input, never passed on
     let text = src.text.clone();
     let robot = std::panic::catch_unwind(move || urdf_rs::read_from_string(&text))
@@ -380,6 +386,101 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
     spec.path.clone_from(&src.path);
     spec.loc = Location::file(&src.path);
     Ok(spec)
+}
+
+/// Joint types urdf-rs reads.
+const JOINT_TYPES: &[&str] = &[
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "spherical",
+];
+
+/// Numeric attributes of an element, and whether each is a vector of three.
+fn numeric_attributes(tag: &str) -> &'static [(&'static str, bool)] {
+    match tag {
+        "origin" => &[("xyz", true), ("rpy", true)],
+        "axis" => &[("xyz", true)],
+        "mass" => &[("value", false)],
+        "inertia" => &[
+            ("ixx", false),
+            ("ixy", false),
+            ("ixz", false),
+            ("iyy", false),
+            ("iyz", false),
+            ("izz", false),
+        ],
+        "limit" => &[
+            ("lower", false),
+            ("upper", false),
+            ("effort", false),
+            ("velocity", false),
+        ],
+        "dynamics" => &[("damping", false), ("friction", false)],
+        _ => &[],
+    }
+}
+
+/// One element's attributes and children as urdf-rs needs them, with their positions.
+fn check_element(src: &Arc<SourceFile>, n: roxmltree::Node<'_, '_>) -> Result<(), Error> {
+    let tag = n.tag_name().name();
+    for &(name, vector) in numeric_attributes(tag) {
+        let Some(a) = n.attribute_node(name) else {
+            continue;
+        };
+        let r = a.range_value();
+        let at = || Location::span(src, Span::new(r.start, r.end.max(r.start + 1)));
+        let parts: Vec<&str> = a.value().split_whitespace().collect();
+        if let Some(bad) = parts.iter().find(|p| p.parse::<f64>().is_err()) {
+            return Err(Error::input(
+                at(),
+                format!("<{tag} {name}>: '{bad}' is not a number"),
+            ));
+        }
+        let want = if vector { 3 } else { 1 };
+        if parts.len() != want {
+            return Err(Error::input(
+                at(),
+                format!(
+                    "<{tag} {name}> needs {want} number(s), found {}",
+                    parts.len()
+                ),
+            ));
+        }
+    }
+    if tag == "joint" && n.parent().is_some_and(|p| p.tag_name().name() == "robot") {
+        match n.attribute("type") {
+            Some(t) if JOINT_TYPES.contains(&t) => {}
+            Some(t) => {
+                return Err(Error::input(
+                    node_loc(src, n),
+                    format!(
+                        "unknown joint type '{t}' (expected one of {})",
+                        JOINT_TYPES.join(", ")
+                    ),
+                ));
+            }
+            None => {
+                return Err(Error::input(node_loc(src, n), "a joint needs a 'type'"));
+            }
+        }
+        for child in ["parent", "child"] {
+            let link = n
+                .children()
+                .find(|c| c.tag_name().name() == child)
+                .and_then(|c| c.attribute("link"));
+            if link.is_none() {
+                return Err(Error::input(
+                    node_loc(src, n),
+                    format!("a joint needs a <{child} link=\"...\"/>"),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn node_loc(src: &Arc<SourceFile>, n: roxmltree::Node<'_, '_>) -> Location {
