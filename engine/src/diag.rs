@@ -153,6 +153,31 @@ impl Location {
         Self::File(path.into())
     }
 
+    /// The first occurrence of `word` inside this span, as a whole word (not part of a longer
+    /// name): where a value written inside a larger item is; the item itself otherwise.
+    pub fn narrowed_to(&self, word: &str) -> Location {
+        let Location::Span { source, span } = self else {
+            return self.clone();
+        };
+        let text = &source.text;
+        let (start, end) = (char_floor(text, span.start), char_floor(text, span.end));
+        let name_char = |c: char| c.is_alphanumeric() || matches!(c, '_' | '.' | '-');
+        let mut from = start;
+        while !word.is_empty()
+            && let Some(i) = text[from..end.max(from)].find(word)
+        {
+            let at = from + i;
+            let after = at + word.len();
+            let bounded = !text[..at].chars().next_back().is_some_and(name_char)
+                && !text[after..].chars().next().is_some_and(name_char);
+            if bounded {
+                return Location::span(source, Span::new(at, after));
+            }
+            from = after;
+        }
+        self.clone()
+    }
+
     /// `file:line:col` (or as much of it as is known), for messages.
     pub fn prefix(&self) -> Option<String> {
         match self {
@@ -376,5 +401,39 @@ mod tests {
                 }
             }
         }
+    }
+}
+
+/// The known name closest to `name` by edit distance, if close enough to be a typo.
+pub fn closest<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
+    let d = |a: &str, b: &str| -> usize {
+        let b: Vec<char> = b.chars().collect();
+        let mut prev: Vec<usize> = (0..=b.len()).collect();
+        for (i, ca) in a.chars().enumerate() {
+            let mut cur = vec![i + 1; b.len() + 1];
+            for (j, cb) in b.iter().enumerate() {
+                cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                    .min(prev[j + 1] + 1)
+                    .min(cur[j] + 1);
+            }
+            prev = cur;
+        }
+        prev[b.len()]
+    };
+    known
+        .iter()
+        .map(|k| (d(name, k), *k))
+        .filter(|(dist, k)| *dist <= 2.max(k.len() / 4))
+        .min()
+        .map(|(_, k)| k)
+}
+
+/// A number as a message quotes it: as written for ordinary magnitudes, in exponent form for
+/// huge or tiny ones (`1e308` rather than 309 digits).
+pub fn fmt_value(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }

@@ -184,8 +184,11 @@ pub fn parse_method(name: &str) -> Result<Method, Error> {
         Error::input(
             Location::None,
             format!(
-                "unknown integrator '{name}' (expected one of {})",
-                Method::NAMES.join(", ")
+                "unknown integrator '{name}' (expected one of {}){}",
+                Method::NAMES.join(", "),
+                crate::diag::closest(name, &Method::NAMES)
+                    .map(|m| format!("; did you mean '{m}'?"))
+                    .unwrap_or_default()
             ),
         )
     })
@@ -236,6 +239,10 @@ pub fn run_model(opts: &RunOptions) -> Result<RunOutcome, RunFailure> {
         .clone()
         .unwrap_or_else(|| default_out_dir(&opts.model));
     let sim = opts.simulate_options(&out_dir).map_err(|e| fail!(e))?;
+    if let Some(d) = sim.duration {
+        crate::model::check_output_rows(d, model.settings.output_rate)
+            .map_err(|m| fail!(Error::input(Location::None, format!("--duration: {m}"))))?;
+    }
     let simulated = stages
         .time(Stage::Equilibrium, || simulate::start_state(&model))
         .and_then(|(y0, eq)| {

@@ -52,7 +52,7 @@ fn run(text: &str) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 fn wheelset_follows_a_record_file_at_its_nodes() {
     let record = repo_path("models/tracks/german_high_200m_seed1.csv");
     let text = model(&format!(
-        "  record: {}\n  start: 10\n  taper: 0",
+        "  record: {}\n  start: 10\n  taper: 0\n  run_in: 0",
         record.display()
     ));
     let (t, z_ws, z_frame) = run(&text);

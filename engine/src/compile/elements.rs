@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use crate::contact::command::{
-    ProfileOptions, ProfileSource, builtin_profiles, parse_inclination, unknown_profile,
+    ProfileOptions, ProfileSource, parse_inclination, unknown_profile,
 };
 use crate::contact::creep_force::{ContactMechanics, CreepLaw, PolachParams};
 use crate::contact::dytsi::{RsgeoTable, is_rsgeo_path};
@@ -373,12 +373,7 @@ impl Ctx<'_> {
                 Ok(match ProfileSource::parse(&p.value) {
                     ProfileSource::File(f) => {
                         let path = self.data_path(&f.to_string_lossy());
-                        if let Some(mut m) = unknown_profile(&p.value, &path, what) {
-                            if let Some(c) =
-                                super::flatten::closest(&p.value, builtin_profiles(what))
-                            {
-                                m = format!("{m}; did you mean '{c}'?");
-                            }
+                        if let Some(m) = unknown_profile(&p.value, &path, what) {
                             return Err(Error::input(p.loc.clone(), m));
                         }
                         ProfileSource::File(path)
@@ -526,10 +521,21 @@ impl Ctx<'_> {
             "fastsim" => (CreepLaw::Fastsim(FastsimGrid::default()), "FASTSIM"),
             "polach" => (CreepLaw::Polach(PolachParams::default()), "Polach"),
             other => {
+                const LAWS: &[&str] = &[
+                    "kalker_linear",
+                    "johnson_vermeulen",
+                    "shen_hedrick_elkins",
+                    "fastsim",
+                    "polach",
+                    "none",
+                ];
+                let hint = crate::diag::closest(other, LAWS)
+                    .map(|l| format!("; did you mean '{l}'?"))
+                    .unwrap_or_default();
                 return Err(Error::input(
                     w.creep.as_ref().map_or(w.loc.clone(), |c| c.loc.clone()),
                     format!(
-                        "unknown creep law '{other}' (expected kalker_linear, johnson_vermeulen, shen_hedrick_elkins, fastsim, polach or none)"
+                        "unknown creep law '{other}' (expected kalker_linear, johnson_vermeulen, shen_hedrick_elkins, fastsim, polach or none){hint}"
                     ),
                 ));
             }

@@ -6,6 +6,7 @@
 //! a template that places itself (directly or not) is an error. Body references inside a
 //! template resolve to the innermost instance that has the body, then outwards, then globally.
 
+pub use crate::diag::closest;
 use std::collections::HashMap;
 
 use crate::diag::{Error, Location};
@@ -217,30 +218,6 @@ fn resolve_body(
     Err(format!(
         "unknown body '{name}' (use 'ground' for the track){suggestion}"
     ))
-}
-
-/// The known name closest to `name` by edit distance, if close enough to be a typo.
-pub fn closest<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
-    let d = |a: &str, b: &str| -> usize {
-        let b: Vec<char> = b.chars().collect();
-        let mut prev: Vec<usize> = (0..=b.len()).collect();
-        for (i, ca) in a.chars().enumerate() {
-            let mut cur = vec![i + 1; b.len() + 1];
-            for (j, cb) in b.iter().enumerate() {
-                cur[j + 1] = (prev[j] + usize::from(ca != *cb))
-                    .min(prev[j + 1] + 1)
-                    .min(cur[j] + 1);
-            }
-            prev = cur;
-        }
-        prev[b.len()]
-    };
-    known
-        .iter()
-        .map(|k| (d(name, k), *k))
-        .filter(|(dist, k)| *dist <= 2.max(k.len() / 4))
-        .min()
-        .map(|(_, k)| k)
 }
 
 impl Expander<'_> {

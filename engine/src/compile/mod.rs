@@ -53,6 +53,11 @@ pub fn compilations_on_this_thread() -> usize {
 /// Compile a specification into a model.
 pub fn compile(spec: &Spec) -> Result<Model, Error> {
     COMPILATIONS.with(|c| c.set(c.get() + 1));
+    // every value comes from the model file: a check that knows no finer place names it
+    compile_located(spec).map_err(|e| locate(e, &spec.loc))
+}
+
+fn compile_located(spec: &Spec) -> Result<Model, Error> {
     let Flat {
         scopes,
         bodies: flat_bodies,
@@ -157,7 +162,11 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
         for (i, el) in built.iter().enumerate() {
             if el.emit_last() == last {
                 asm.begin_element(ElementId(u32::try_from(i).expect("element count fits u32")));
-                emitted[i] = Some(el.emit(&mut asm)?);
+                // an element's own checks do not know where it is written
+                emitted[i] = Some(
+                    el.emit(&mut asm)
+                        .map_err(|e| locate(e, &flat_elements[i].spec.loc))?,
+                );
             }
         }
     }
@@ -345,10 +354,13 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
             for (name, what) in a.value.channel_references() {
                 if !channels.iter().any(|c| c.name == name) {
                     let known: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
+                    let hint = crate::diag::closest(name, &known)
+                        .map(|c| format!("; did you mean '{c}'?"))
+                        .unwrap_or_default();
                     return Err(Error::input(
-                        a.loc.clone(),
+                        a.loc.narrowed_to(name),
                         format!(
-                            "analysis: {what} names channel '{name}', which the model does not write (its channels: {})",
+                            "analysis: {what} names channel '{name}', which the model does not write (its channels: {}){hint}",
                             known.join(", ")
                         ),
                     ));
@@ -359,7 +371,7 @@ pub fn compile(spec: &Spec) -> Result<Model, Error> {
                 && !(v >= 0.0 && v.is_finite())
             {
                 return Err(Error::input(
-                    a.loc.clone(),
+                    a.loc.narrowed_to("run_in_s"),
                     format!("analysis: run_in_s must be a non-negative time in s (found {v})"),
                 ));
             }
@@ -807,10 +819,10 @@ fn build_settings(spec: &Spec, scopes: &Scopes) -> Result<Settings, Error> {
                 None => Ok(default),
                 Some(e) => {
                     let v = scopes.eval(root, e)?;
-                    if v <= 0.0 {
+                    if !(v > 0.0 && v.is_finite()) {
                         return Err(Error::input(
                             e.loc.clone(),
-                            format!("{what} must be positive (found {v})"),
+                            format!("{what} must be a positive number (found {v})"),
                         ));
                     }
                     Ok(v)
@@ -819,20 +831,34 @@ fn build_settings(spec: &Spec, scopes: &Scopes) -> Result<Settings, Error> {
         };
     let method = match &s.integrator {
         None => Method::Bdf,
-        Some(n) => Method::parse(&n.value).ok_or_else(|| {
-            Error::input(
-                n.loc.clone(),
-                format!(
-                    "unknown integrator '{}' (expected one of {})",
-                    n.value,
-                    Method::NAMES.join(", ")
-                ),
-            )
+        Some(n) => crate::pipeline::parse_method(&n.value).map_err(|e| match e {
+            Error::Input(mut d) => {
+                d.location = n.loc.clone();
+                Error::Input(d)
+            }
+            other => other,
         })?,
     };
+    let duration = positive(s.duration.as_ref(), 10.0, "duration")?;
+    let output_rate = positive(s.output_rate.as_ref(), 100.0, "output_rate")?;
+    if let Err(m) = crate::model::check_output_rows(duration, output_rate) {
+        // the larger of the two is the one typed wrong, most likely
+        let at = match (&s.duration, &s.output_rate) {
+            (Some(d), Some(r)) => {
+                if duration > output_rate {
+                    d
+                } else {
+                    r
+                }
+            }
+            (Some(e), None) | (None, Some(e)) => e,
+            (None, None) => unreachable!("the defaults give 1001 rows"),
+        };
+        return Err(Error::input(at.loc.clone(), m));
+    }
     Ok(Settings {
-        duration: positive(s.duration.as_ref(), 10.0, "duration")?,
-        output_rate: positive(s.output_rate.as_ref(), 100.0, "output_rate")?,
+        duration,
+        output_rate,
         method,
         rtol: positive(s.rtol.as_ref(), 1e-6, "rtol")?,
         atol: positive(s.atol.as_ref(), 1e-9, "atol")?,
@@ -882,6 +908,17 @@ fn build_initial(
         }
     }
     Ok(out)
+}
+
+/// An input error without a location is given `loc` (the model-file item it came from).
+fn locate(e: Error, loc: &Location) -> Error {
+    match e {
+        Error::Input(mut d) if matches!(d.location, Location::None) => {
+            d.location = loc.clone();
+            Error::Input(d)
+        }
+        other => other,
+    }
 }
 
 /// Where the ground is, for messages: a body reference's name.

@@ -566,6 +566,13 @@ impl Ctx {
 
     fn expr(&self, s: &SExpr) -> ExprSrc {
         let mut loc = self.loc(&s.referenced);
+        // an empty value has no text to point at: the key it belongs to is what to fix
+        if s.value.1 == Some("an empty value")
+            && let Location::Span { span, .. } = &loc
+            && let Some(key) = self.key_before(span.start)
+        {
+            loc = Location::span(&self.src, key);
+        }
         if let Some(found) = s.value.1 {
             let mut first = self.first_error.borrow_mut();
             if first.is_none() {
@@ -578,7 +585,10 @@ impl Ctx {
         // point into the quotes of a quoted expression, so sub-spans map into the text
         if let Location::Span { source, span } = &loc {
             let first = source.text.as_bytes().get(span.start).copied();
-            if matches!(first, Some(b'"' | b'\'')) {
+            if matches!(first, Some(b'"' | b'\'')) && s.value.0.is_empty() {
+                // an empty quoted expression: the quotes themselves
+                loc = Location::span(source, Span::new(span.start, span.start + 2));
+            } else if matches!(first, Some(b'"' | b'\'')) {
                 let len = s.value.0.len();
                 loc = Location::span(source, Span::new(span.start + 1, span.start + 1 + len));
             } else if let Some(text) = source.text.get(span.start..)
@@ -594,6 +604,51 @@ impl Ctx {
             text: s.value.0.clone(),
             loc,
         }
+    }
+
+    /// The span of the mapping key written just before the value at byte `value` (`key:`
+    /// then spaces, or the `:` itself when the value is empty), if there is one.
+    fn key_before(&self, value: usize) -> Option<Span> {
+        let text = &self.src.text;
+        let mut end = value.min(text.len());
+        if text.as_bytes().get(end) == Some(&b':') {
+            end += 1;
+        }
+        let before = text[..end].trim_end();
+        let before = before.strip_suffix(':')?.trim_end_matches([' ', '\t']);
+        let start = before
+            .char_indices()
+            .rev()
+            .take_while(|(_, c)| !c.is_whitespace() && !matches!(c, '{' | ',' | '['))
+            .last()
+            .map(|(i, _)| i)?;
+        let start = if before[start..].starts_with("- ") {
+            start + 2
+        } else {
+            start
+        };
+        (start < before.len()).then(|| Span::new(start, before.len()))
+    }
+
+    /// A top-level section's location widened from its first token to the whole section: up to
+    /// the next top-level key (a line that starts with neither a space nor a comment).
+    fn top_level_section(&self, loc: Location) -> Location {
+        let Location::Span { span, .. } = &loc else {
+            return loc;
+        };
+        let text = &self.src.text;
+        let start = span.start.min(text.len());
+        let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i + 1);
+        let mut end = text.len();
+        let mut at = line_end;
+        for line in text[line_end..].split_inclusive('\n') {
+            if !line.starts_with([' ', '\t', '#', '\r', '\n']) {
+                end = at;
+                break;
+            }
+            at += line.len();
+        }
+        Location::span(&self.src, Span::new(start, end.max(span.end)))
     }
 
     fn vec3(&self, v: &SVec3) -> Vec3Src {
@@ -791,10 +846,21 @@ impl Ctx {
         let ty = raw.kind.value.as_str();
         // fields each type accepts, to reject the others with a clear message
         let Some(keys) = crate::spec::element_type_keys(ty) else {
+            const TYPES: &[&str] = &[
+                "spring_damper",
+                "series_spring_damper",
+                "bump_stop",
+                "torsion",
+                "force_law",
+                "wheel_rail",
+            ];
+            let hint = crate::diag::closest(ty, TYPES)
+                .map(|t| format!("; did you mean '{t}'?"))
+                .unwrap_or_default();
             return Err(Error::input(
                 kind_loc,
                 format!(
-                    "unknown element type '{ty}' (expected spring_damper, series_spring_damper, bump_stop, torsion, force_law or wheel_rail)"
+                    "unknown element type '{ty}' (expected spring_damper, series_spring_damper, bump_stop, torsion, force_law or wheel_rail){hint}"
                 ),
             ));
         };
@@ -875,8 +941,15 @@ impl Ctx {
                 && !allowed.contains(&field)
                 && !(!wheel_rail && (field == "from" || field == "to"))
             {
+                // the key is what to remove or rename, not its value
+                let at = match self.loc(l) {
+                    Location::Span { span, .. } => self
+                        .key_before(span.start)
+                        .map_or_else(|| self.loc(l), |k| Location::span(&self.src, k)),
+                    other => other,
+                };
                 return Err(Error::input(
-                    self.loc(l),
+                    at,
                     format!(
                         "'{field}' is not a field of a {ty} element (its fields: {})",
                         allowed.join(", ")
@@ -1303,7 +1376,11 @@ fn yaml_error(src: &Arc<SourceFile>, e: &serde_saphyr::Error) -> Error {
     let msg = match inner {
         E::Message { msg, .. } | E::HookError { msg, .. } => msg.clone(),
         E::Eof { .. } => "unexpected end of file".to_string(),
-        E::Unexpected { expected, .. } => format!("expected {expected}"),
+        E::Unexpected { expected, .. } => match *expected {
+            "sequence start" => "wrong type: expected a list [...]".to_string(),
+            "mapping start" => "wrong type: expected a mapping {...}".to_string(),
+            other => format!("expected {other}"),
+        },
         E::ContainerEndMismatch { .. } => "list or mapping ends without a start".to_string(),
         E::UnknownAnchor { .. } => "alias refers to an unknown anchor".to_string(),
         E::QuotingRequired { value, .. } => format!("the value '{value}' must be quoted"),
@@ -1438,7 +1515,11 @@ pub fn parse(src: &Arc<SourceFile>) -> Result<Spec, Error> {
         simulation: cx.simulation(raw.simulation.as_ref())?,
         initial: cx.initial(&raw.initial, &raw.initial_velocity)?,
         track,
-        analysis: raw.analysis.as_ref().map(|a| cx.spanned(a)),
+        analysis: raw.analysis.as_ref().map(|a| {
+            let mut section = cx.spanned(a);
+            section.loc = cx.top_level_section(section.loc);
+            section
+        }),
         loc: Location::file(&src.path),
     };
     match cx.first_error.into_inner() {

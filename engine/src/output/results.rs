@@ -252,7 +252,7 @@ mod tests {
                     .next()?
                     .split_whitespace()
                     .nth(1)?
-                    .parse()
+                    .parse::<u32>()
                     .ok()
             });
         if let Some(ppid) = parent {
