@@ -83,22 +83,33 @@ impl SourceFile {
 pub fn read_text(path: &Path) -> Result<String, Error> {
     let bytes = std::fs::read(path)
         .map_err(|e| Error::input(Location::file(path), format!("cannot read file: {e}")))?;
-    String::from_utf8(bytes).map_err(|e| {
-        let good = e.utf8_error().valid_up_to();
-        let bytes = e.as_bytes();
-        // the valid prefix is UTF-8 by construction
-        let prefix = std::str::from_utf8(&bytes[..good]).unwrap_or_default();
-        let line_start = prefix.rfind('\n').map_or(0, |i| i + 1);
-        let line = prefix.matches('\n').count() + 1;
-        let col = prefix[line_start..].chars().count() + 1;
-        Error::input(
-            Location::line_col(path, line, col),
-            format!(
-                "the file is not UTF-8 text (byte 0x{:02x} at offset {good}); save it as UTF-8",
-                bytes[good]
-            ),
-        )
-    })
+    String::from_utf8(bytes)
+        .map(|text| match text.strip_prefix(BOM) {
+            // a byte-order mark is no text: columns on the first line count without it
+            Some(rest) => rest.to_string(),
+            None => text,
+        })
+        .map_err(|e| not_utf8(path, e.as_bytes(), e.utf8_error().valid_up_to()))
+}
+
+/// The byte-order mark some editors write at the start of a UTF-8 file.
+const BOM: char = '\u{feff}';
+
+/// The error for bytes that are not UTF-8 from byte `good` on.
+fn not_utf8(path: &Path, bytes: &[u8], good: usize) -> Error {
+    // the valid prefix is UTF-8 by construction
+    let prefix = std::str::from_utf8(&bytes[..good]).unwrap_or_default();
+    let prefix = prefix.strip_prefix(BOM).unwrap_or(prefix);
+    let line_start = prefix.rfind('\n').map_or(0, |i| i + 1);
+    let line = prefix.matches('\n').count() + 1;
+    let col = prefix[line_start..].chars().count() + 1;
+    Error::input(
+        Location::line_col(path, line, col),
+        format!(
+            "the file is not UTF-8 text (byte 0x{:02x} at offset {good}); save it as UTF-8",
+            bytes[good]
+        ),
+    )
 }
 
 /// The largest character boundary of `text` at or below `offset` (clamped to its length).
@@ -153,8 +164,9 @@ impl Location {
         Self::File(path.into())
     }
 
-    /// The first occurrence of `word` inside this span, as a whole word (not part of a longer
-    /// name): where a value written inside a larger item is; the item itself otherwise.
+    /// Where `word` is written as a value inside this span (a list item or the value of a key,
+    /// quoted or not: `[a, word]`, `key: word`, `"key": "word"`), else its first occurrence as a
+    /// whole word; the span itself when it holds neither.
     pub fn narrowed_to(&self, word: &str) -> Location {
         let Location::Span { source, span } = self else {
             return self.clone();
@@ -162,6 +174,7 @@ impl Location {
         let text = &source.text;
         let (start, end) = (char_floor(text, span.start), char_floor(text, span.end));
         let name_char = |c: char| c.is_alphanumeric() || matches!(c, '_' | '.' | '-');
+        let mut first_word = None;
         let mut from = start;
         while !word.is_empty()
             && let Some(i) = text[from..end.max(from)].find(word)
@@ -171,11 +184,20 @@ impl Location {
             let bounded = !text[..at].chars().next_back().is_some_and(name_char)
                 && !text[after..].chars().next().is_some_and(name_char);
             if bounded {
-                return Location::span(source, Span::new(at, after));
+                // a value: after `[`, `,` or `:` and before `,`, `]`, `}` or the end of the line
+                let before = text[..at].trim_end_matches(['"', '\'']).trim_end();
+                let rest = text[after..].trim_start_matches(['"', '\'']);
+                let rest = rest.trim_start_matches([' ', '\t']);
+                if before.ends_with(['[', ',', ':'])
+                    && (rest.is_empty() || rest.starts_with([',', ']', '}', '\n', '\r', '#']))
+                {
+                    return Location::span(source, Span::new(at, after));
+                }
+                first_word.get_or_insert(Span::new(at, after));
             }
             from = after;
         }
-        self.clone()
+        first_word.map_or_else(|| self.clone(), |s| Location::span(source, s))
     }
 
     /// `file:line:col` (or as much of it as is known), for messages.
@@ -371,6 +393,16 @@ mod tests {
         assert_eq!(e.exit_code(), 2);
         std::fs::write(&p, "name: é\n").unwrap();
         assert_eq!(read_text(&p).unwrap(), "name: é\n");
+        // a byte-order mark is left out of the text and of the columns
+        std::fs::write(&p, "\u{feff}name: é\n").unwrap();
+        assert_eq!(read_text(&p).unwrap(), "name: é\n");
+        std::fs::write(&p, b"\xef\xbb\xbfk: \xe9\n").unwrap();
+        assert!(
+            read_text(&p)
+                .unwrap_err()
+                .to_string()
+                .contains("m.yaml:1:4: the file is not UTF-8 text (byte 0xe9 at offset 6)")
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -58,6 +58,30 @@ fn split_fields(line: &str) -> Vec<(usize, &str)> {
     out
 }
 
+/// One-based columns (in characters) of the fields of a line, as the reader splits it.
+pub fn field_columns(line: &str) -> Vec<usize> {
+    let line = line.trim_end_matches('\r');
+    split_fields(line)
+        .iter()
+        .map(|(b, _)| line[..*b].chars().count() + 1)
+        .collect()
+}
+
+/// The location of field `j` of line `lineno` (one-based) of `text`; past the last field, the
+/// end of the line (where the missing field belongs).
+pub fn field_location(path: &Path, text: &str, lineno: usize, j: usize) -> Location {
+    let line = text
+        .lines()
+        .nth(lineno.saturating_sub(1))
+        .unwrap_or("")
+        .trim_end_matches('\r');
+    let col = field_columns(line)
+        .get(j)
+        .copied()
+        .unwrap_or_else(|| line.trim_end().chars().count() + 1);
+    Location::line_col(path, lineno, col)
+}
+
 fn parse_number(s: &str, pow10: i32) -> Option<f64> {
     // Accept Fortran-style exponents (1.0D+03) that some railway tools write.
     let special = s.contains(['n', 'N', 'i', 'I']);
@@ -175,14 +199,17 @@ impl Table {
                 .as_ref()
                 .map_or_else(|| rows.first().map_or(fields.len(), Vec::len), Vec::len);
             if fields.len() != ncol {
+                // at the first field too many, or at the end of a line that lacks some
                 return Err(Error::input(
-                    Location::line(path, lineno),
+                    field_location(path, text, lineno, ncol),
                     format!("expected {ncol} columns, found {}", fields.len()),
                 ));
             }
             let mut row = Vec::with_capacity(ncol);
-            for (j, ((col, f), v)) in fields.iter().zip(&numeric).enumerate() {
+            for (j, ((byte, f), v)) in fields.iter().zip(&numeric).enumerate() {
                 let name = header.as_ref().and_then(|h| h.get(j)).map(String::as_str);
+                // columns count characters, not bytes
+                let col = line[..*byte].chars().count();
                 match v {
                     Some(v) if v.is_finite() || !finite(name, j) => row.push(*v),
                     Some(_) => {
@@ -302,8 +329,14 @@ mod tests {
     fn errors_name_line_and_column() {
         let e = Table::parse(Path::new("p.csv"), "a,b\n1,2\n3,x\n").unwrap_err();
         assert_eq!(e.to_string(), "p.csv:3:3: 'x' is not a number");
+        // a missing value at the end of the line, one too many at itself
         let e = Table::parse(Path::new("p.csv"), "a,b\n1,2\n3\n").unwrap_err();
-        assert_eq!(e.to_string(), "p.csv:3:1: expected 2 columns, found 1");
+        assert_eq!(e.to_string(), "p.csv:3:2: expected 2 columns, found 1");
+        let e = Table::parse(Path::new("p.csv"), "a,b\n1,2\n3,4, 5\n").unwrap_err();
+        assert_eq!(e.to_string(), "p.csv:3:6: expected 2 columns, found 3");
+        // columns count characters: a non-breaking space before a field is one column
+        let e = Table::parse(Path::new("p.csv"), "a,b\n1,2\n\u{a0}3,x\n").unwrap_err();
+        assert_eq!(e.to_string(), "p.csv:3:4: 'x' is not a number");
         let e = Table::parse(Path::new("p.csv"), "a,b\n1,NaN\n").unwrap_err();
         assert!(e.to_string().starts_with("p.csv:2:3:"), "{e}");
         let t = Table::parse(Path::new("p.csv"), "a,b\n1,2\n1,3\n").unwrap();

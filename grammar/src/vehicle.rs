@@ -305,24 +305,87 @@ fn rule_words(r: Rule) -> &'static str {
     }
 }
 
+/// The words that start an item, for a suggestion when a misspelt one is found.
+const ITEM_WORDS: &[&str] = &[
+    "model",
+    "description",
+    "parameters",
+    "gravity",
+    "speed",
+    "template",
+    "instance",
+    "body",
+    "spring_damper",
+    "series_spring_damper",
+    "bump_stop",
+    "torsion",
+    "force_law",
+    "wheel_rail",
+    "output",
+    "initial",
+    "initial_velocity",
+    "simulation",
+    "track",
+    "analysis",
+    "for",
+];
+
+/// Levenshtein distance in characters.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The item word closest to `word`, if close enough to be a typo of it.
+fn closest_item_word(word: &str) -> Option<&'static str> {
+    ITEM_WORDS
+        .iter()
+        .map(|k| (edit_distance(word, k), *k))
+        .filter(|(d, k)| *d <= 2.max(k.len() / 4))
+        .min()
+        .map(|(_, k)| k)
+}
+
 fn pest_error(text: &str, e: &pest::error::Error<Rule>) -> ParseError {
     let offset = match e.location {
         pest::error::InputLocation::Pos(p) | pest::error::InputLocation::Span((p, _)) => p,
     };
+    let word: String = text[offset.min(text.len())..]
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .take(40)
+        .collect();
     let found = match text[offset.min(text.len())..].chars().next() {
         None => "end of file".to_string(),
-        Some(c) => {
-            let word: String = text[offset..]
-                .chars()
-                .take_while(|c| !c.is_whitespace())
-                .take(20)
-                .collect();
-            if c.is_alphanumeric() || c == '_' {
-                format!("'{word}'")
-            } else {
-                format!("'{c}'")
-            }
+        Some(_) if !word.is_empty() => format!("'{word}'"),
+        Some(c) => format!("'{c}'"),
+    };
+    // a misspelt item word where an item may start
+    let hint = match &e.variant {
+        pest::error::ErrorVariant::ParsingError { positives, .. }
+            if positives.iter().any(|r| {
+                matches!(
+                    r,
+                    Rule::element | Rule::element_kind | Rule::body | Rule::kw_body
+                )
+            }) =>
+        {
+            closest_item_word(&word)
+                .filter(|w| *w != word)
+                .map(|w| format!("; did you mean '{w}'?"))
+                .unwrap_or_default()
         }
+        _ => String::new(),
     };
     let message = match &e.variant {
         pest::error::ErrorVariant::ParsingError { positives, .. } => {
@@ -340,7 +403,10 @@ fn pest_error(text: &str, e: &pest::error::Error<Rule>) -> ParseError {
         }
         pest::error::ErrorVariant::CustomError { message } => message.clone(),
     };
-    ParseError { offset, message }
+    ParseError {
+        offset,
+        message: message + &hint,
+    }
 }
 
 // ------------------------------------------------------------------ building the AST

@@ -52,8 +52,9 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Error> {
             "results directory does not exist",
         ));
     }
-    let mut cfg = match args.config.clone().or_else(|| default_config(dir)) {
-        Some(p) => AnalysisConfig::read(&p)?,
+    let config_path = args.config.clone().or_else(|| default_config(dir));
+    let mut cfg = match &config_path {
+        Some(p) => AnalysisConfig::read(p)?,
         None => AnalysisConfig::default(),
     };
     if let Some(c) = &args.channels {
@@ -80,6 +81,12 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), Error> {
         );
     }
     let channels = Channels::read(&dir.join(results::CHANNELS))?;
+    // a channel the configuration file names is reported there
+    if let Some(p) = &config_path
+        && args.channels.is_none()
+    {
+        cfg.check_channels(p, &channels)?;
+    }
     let res = analyze(&channels, &cfg)?;
     let out = args.out.as_deref().unwrap_or(dir);
     // the sections `engine run` wrote about the model and the run are kept

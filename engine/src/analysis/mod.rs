@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::diag::{Error, Location};
+use crate::diag::{Error, Location, SourceFile, Span};
 use crate::textdata::Table;
 use comfort::{Direction, MeanComfort, WbVariant};
 use psd::{Peak, Psd, WelchConfig};
@@ -225,32 +225,220 @@ impl AnalysisConfig {
         out
     }
 
-    /// Read a configuration from a JSON or YAML file (by extension; YAML otherwise).
+    /// Read a configuration from a JSON or YAML file (by extension; YAML otherwise). Errors
+    /// point at the key or value to fix, values out of range included.
     pub fn read(path: &Path) -> Result<Self, Error> {
-        let text = crate::diag::read_text(path)?;
+        let src = SourceFile::new(path, crate::diag::read_text(path)?);
         let is_json = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        if is_json {
-            serde_json::from_str(&text).map_err(|e| {
-                Error::input(
-                    Location::line_col(path, e.line(), e.column()),
-                    e.to_string(),
-                )
-            })
+        let cfg: Self = if is_json {
+            serde_json::from_str(&src.text).map_err(|e| json_error(&src, &e))?
         } else {
-            serde_saphyr::from_str(&text).map_err(|e| {
-                let loc = e.location().map_or_else(
-                    || Location::file(path),
-                    |l| Location::line_col(path, l.line() as usize, l.column() as usize),
-                );
-                // saphyr's own text repeats the position and adds a snippet: keep its first line
-                let text = e.without_snippet().to_string();
-                let first = text.lines().next().unwrap_or("invalid YAML").to_string();
-                Error::input(loc, first)
-            })
-        }
+            serde_saphyr::from_str(&src.text)
+                .map_err(|e| crate::load::yaml::yaml_error(&src, &e))?
+        };
+        cfg.check_values().map_err(|(keys, msg)| {
+            let loc = value_span(&src.text, &keys)
+                .map_or_else(|| Location::file(path), |s| Location::span(&src, s));
+            Error::input(loc, msg)
+        })?;
+        Ok(cfg)
     }
+
+    /// The values the analysis would refuse: the key path of the first and the message.
+    pub fn check_values(&self) -> Result<(), (Vec<&'static str>, String)> {
+        let positive = |v: f64| v > 0.0 && v.is_finite();
+        if let Some(v) = self.run_in_s
+            && !(v >= 0.0 && v.is_finite())
+        {
+            return Err((
+                vec!["run_in_s"],
+                format!("run_in_s must be a non-negative time in s (found {v})"),
+            ));
+        }
+        if let Some(f) = self.lowpass_hz
+            && !positive(f)
+        {
+            return Err((
+                vec!["lowpass_hz"],
+                format!("lowpass_hz must be a positive frequency in Hz (found {f})"),
+            ));
+        }
+        if !(1..=20).contains(&self.lowpass_order) {
+            return Err((
+                vec!["lowpass_order"],
+                format!(
+                    "lowpass_order must be between 1 and 20 (found {})",
+                    self.lowpass_order
+                ),
+            ));
+        }
+        if !positive(self.psd.segment_s) {
+            return Err((
+                vec!["psd", "segment_s"],
+                format!(
+                    "psd.segment_s must be a positive time in s (found {})",
+                    self.psd.segment_s
+                ),
+            ));
+        }
+        if !(0.0..1.0).contains(&self.psd.overlap) {
+            return Err((
+                vec!["psd", "overlap"],
+                format!(
+                    "psd.overlap must be at least 0 and below 1 (found {})",
+                    self.psd.overlap
+                ),
+            ));
+        }
+        if !(self.peak_min_hz >= 0.0 && self.peak_min_hz.is_finite()) {
+            return Err((
+                vec!["peak_min_hz"],
+                format!(
+                    "peak_min_hz must be a non-negative frequency in Hz (found {})",
+                    self.peak_min_hz
+                ),
+            ));
+        }
+        if let Some(f) = self.peak_max_hz
+            && !positive(f)
+        {
+            return Err((
+                vec!["peak_max_hz"],
+                format!("peak_max_hz must be a positive frequency in Hz (found {f})"),
+            ));
+        }
+        if let Some(v) = self.safety.as_ref().and_then(|s| s.speed)
+            && !positive(v)
+        {
+            return Err((
+                vec!["safety", "speed"],
+                format!("safety.speed must be a positive speed in m/s (found {v})"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Every channel the configuration names must be in `ch`: an error at the name in the
+    /// configuration file `path`, with the channels there are and the closest one.
+    pub fn check_channels(&self, path: &Path, ch: &Channels) -> Result<(), Error> {
+        for (name, what) in self.channel_references() {
+            if ch.index(name).is_some() {
+                continue;
+            }
+            let known: Vec<&str> = ch.names.iter().map(String::as_str).collect();
+            let hint = crate::diag::closest(name, &known)
+                .map(|c| format!("; did you mean '{c}'?"))
+                .unwrap_or_default();
+            let loc = match crate::diag::read_text(path) {
+                Ok(text) => {
+                    let src = SourceFile::new(path, text);
+                    Location::span(&src, Span::new(0, src.text.len())).narrowed_to(name)
+                }
+                Err(_) => Location::file(path),
+            };
+            let file = ch.path.file_name().map_or_else(
+                || ch.path.display().to_string(),
+                |f| f.to_string_lossy().into_owned(),
+            );
+            return Err(Error::input(
+                loc,
+                format!(
+                    "{what} names channel '{name}', which {file} does not hold (its channels: {}){hint}",
+                    known.join(", ")
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A JSON error at its position: an unknown key at the key, a value of the wrong type or out
+/// of its variants at the value. serde_json reports the column (in bytes) of the last
+/// character it read: the end of a scalar, or the character before a list or a map.
+fn json_error(src: &std::sync::Arc<SourceFile>, e: &serde_json::Error) -> Error {
+    let text = &src.text;
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(e.line().saturating_sub(1))
+        .map(str::len)
+        .sum();
+    let mut last = (line_start + e.column().saturating_sub(1)).min(text.len());
+    while !text.is_char_boundary(last) {
+        last -= 1;
+    }
+    let raw = e.to_string();
+    // serde_json's text ends with its own position, which the location already gives
+    let msg = raw
+        .rsplit_once(" at line ")
+        .map_or(raw.as_str(), |(m, _)| m);
+    let msg = crate::load::yaml::tidy_serde_message(msg);
+    let mut at = last;
+    let value = msg.starts_with("wrong type") || msg.starts_with("unknown variant");
+    if let Some(key) = msg
+        .strip_prefix("unknown field '")
+        .and_then(|r| r.split('\'').next())
+        && let Some(k) = text[..(last + 1).min(text.len())].rfind(&format!("\"{key}\""))
+    {
+        at = k;
+    } else if value
+        && (msg.starts_with("wrong type: sequence") || msg.starts_with("wrong type: map"))
+    {
+        // the list or map not yet read: the next character that is not a space
+        let rest = &text[(last + 1).min(text.len())..];
+        at = text.len() - rest.trim_start().len();
+    } else if value && text[last..].starts_with('"') {
+        // a string read up to its closing quote: its opening quote
+        let mut k = last;
+        while let Some(i) = text[..k].rfind('"') {
+            k = i;
+            if !text[..i].ends_with('\\') {
+                break;
+            }
+        }
+        at = k;
+    } else if value {
+        // a number, true, false or null read up to its last character
+        at = text[..=last.min(text.len().saturating_sub(1))]
+            .rfind(|c: char| c.is_whitespace() || matches!(c, ',' | ':' | '[' | '{'))
+            .map_or(0, |i| i + 1);
+    }
+    let end = text[at..].chars().next().map_or(at, |c| at + c.len_utf8());
+    Error::input(Location::span(src, Span::new(at, end)), msg)
+}
+
+/// The span of the value of the key path `keys` (`psd`, `overlap`) in a YAML or JSON text.
+fn value_span(text: &str, keys: &[&str]) -> Option<Span> {
+    let mut from = 0;
+    for key in keys {
+        let mut found = None;
+        let mut search = from;
+        while let Some(i) = text[search..].find(key) {
+            let at = search + i;
+            let before = text[..at].trim_end_matches(['"', '\'']);
+            let after = text[at + key.len()..].trim_start_matches(['"', '\'']);
+            let before_ok = before
+                .chars()
+                .next_back()
+                .is_none_or(|c| c.is_whitespace() || matches!(c, '{' | ','));
+            // past the key and its closing quote, then spaces, a colon
+            let past = at + key.len() + (text[at + key.len()..].len() - after.len());
+            let gap = text[past..].len() - text[past..].trim_start_matches([' ', '\t']).len();
+            if before_ok && text[past + gap..].starts_with(':') {
+                found = Some(past + gap + 1);
+                break;
+            }
+            search = at + key.len();
+        }
+        from = found?;
+    }
+    let rest = &text[from..];
+    let start = from + (rest.len() - rest.trim_start_matches([' ', '\t']).len());
+    let len = text[start..]
+        .find([',', '}', ']', '\n', '\r', '#'])
+        .unwrap_or(text.len() - start);
+    Some(Span::new(start, start + len.max(1)))
 }
 
 /// The channels of a results directory: uniform time base and named columns.

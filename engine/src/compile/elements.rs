@@ -6,9 +6,7 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::contact::command::{
-    ProfileOptions, ProfileSource, parse_inclination, unknown_profile,
-};
+use crate::contact::command::{ProfileOptions, ProfileSource, parse_inclination, unknown_profile};
 use crate::contact::creep_force::{ContactMechanics, CreepLaw, PolachParams};
 use crate::contact::dytsi::{RsgeoTable, is_rsgeo_path};
 use crate::contact::element::{NormalContact, TableColumns, WheelRail};

@@ -131,12 +131,26 @@ impl DeltaRFunction {
     /// two columns) in the given convention, converting to the engine convention and metres.
     pub fn read(path: &Path, convention: DeltaRConvention) -> Result<Self, Error> {
         // only these two columns matter: a contact table's other columns may hold NaN
-        let t = Table::read_needing(path, &["y_mm", "delta_r_mm"])?;
-        Self::from_table(&t, convention)
+        let text = crate::diag::read_text(path)?;
+        let t = Table::parse_needing(path, &text, &["y_mm", "delta_r_mm"])?;
+        Self::from_table_text(&t, Some(&text), convention)
     }
 
     /// As [`read`](Self::read), from a table already read.
     pub fn from_table(t: &Table, convention: DeltaRConvention) -> Result<Self, Error> {
+        Self::from_table_text(t, None, convention)
+    }
+
+    /// From a table and, when known, its text (to point at the cell of an error).
+    fn from_table_text(
+        t: &Table,
+        text: Option<&str>,
+        convention: DeltaRConvention,
+    ) -> Result<Self, Error> {
+        let cell = |line: usize, j: usize| match text {
+            Some(text) => crate::textdata::field_location(&t.path, text, line, j),
+            None => Location::line(&t.path, line),
+        };
         let (jy, jd) = match (
             &t.header,
             t.find_column("y_mm"),
@@ -154,8 +168,9 @@ impl DeltaRFunction {
                 unreachable!("column_named fails for a missing column")
             }
             _ => {
+                // where the second column is missing
                 return Err(Error::input(
-                    Location::file(&t.path),
+                    cell(t.row_lines[0], 1),
                     "a Δr table needs two columns: y_mm, delta_r_mm",
                 ));
             }
@@ -173,7 +188,7 @@ impl DeltaRFunction {
                 .find(|(j, _)| !row[*j].is_finite())
             {
                 return Err(Error::input(
-                    Location::line(&t.path, t.row_lines[k]),
+                    cell(t.row_lines[k], j),
                     format!(
                         "value {} in column {} is not a finite number",
                         row[j],
@@ -182,7 +197,17 @@ impl DeltaRFunction {
                 ));
             }
         }
-        t.require_increasing(jy, "y_mm")?;
+        // at the y of the first row out of order, in whichever column y is
+        if let Some(k) = (1..t.nrows()).find(|&k| t.rows[k][jy] <= t.rows[k - 1][jy]) {
+            return Err(Error::input(
+                cell(t.row_lines[k], jy),
+                format!(
+                    "y_mm must increase strictly: {} follows {}",
+                    t.rows[k][jy],
+                    t.rows[k - 1][jy]
+                ),
+            ));
+        }
         let mut y: Vec<f64> = t.column(jy).iter().map(|v| v * 1e-3).collect();
         let mut dr: Vec<f64> = t.column(jd).iter().map(|v| v * 1e-3).collect();
         if convention == DeltaRConvention::En15302 {

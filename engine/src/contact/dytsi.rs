@@ -96,7 +96,7 @@ impl RsgeoTable {
             Some((n, l)) => {
                 return Err(at(
                     n,
-                    1 + l.len() - l.trim_start().len(),
+                    1 + l.chars().count() - l.trim_start().chars().count(),
                     "a DYTSI RSGEO table starts with a line beginning with '#'".into(),
                 ));
             }
@@ -143,13 +143,15 @@ impl RsgeoTable {
             if trimmed.starts_with('#') {
                 return Err(at(
                     n,
-                    1 + line.len() - trimmed.len(),
+                    1 + line.chars().count() - trimmed.chars().count(),
                     "a second table block: DYTSI tables with several contact points per wheel are not supported".into(),
                 ));
             }
             let f = fields(line);
             if f.len() != ncol {
-                let col = f.get(ncol).map_or(line.len() + 1, |x| x.0);
+                let col = f
+                    .get(ncol)
+                    .map_or(line.trim_end().chars().count() + 1, |x| x.0);
                 return Err(at(
                     n,
                     col,
@@ -213,10 +215,16 @@ impl RsgeoTable {
         // a uniform grid, increasing
         // a wheelset's lateral displacement is tens of mm: beyond ±1 m the grid (whose
         // positions are y_0 + i·step) loses its step to rounding
+        // the column of a row's lateral displacement (its first value)
+        let y_col = |line: usize| {
+            fields(text.lines().nth(line - 1).unwrap_or(""))
+                .first()
+                .map_or(1, |x| x.0)
+        };
         if let Some(i) = t.y.iter().position(|v| !(v.abs() <= 1.0)) {
             return Err(at(
                 t.row_lines[i],
-                1,
+                y_col(t.row_lines[i]),
                 format!(
                     "lateral displacement {} m lies outside ±1 m (is the unit m?)",
                     t.y[i]
@@ -227,7 +235,7 @@ impl RsgeoTable {
         if !(step >= super::table::MIN_TABLE_STEP) {
             return Err(at(
                 t.row_lines[1],
-                1,
+                y_col(t.row_lines[1]),
                 format!(
                     "the lateral displacement (first column) must increase in steps of at least {} m",
                     super::table::MIN_TABLE_STEP
@@ -237,12 +245,9 @@ impl RsgeoTable {
         for (i, (&y, &line)) in t.y.iter().zip(&t.row_lines).enumerate() {
             let expect = t.y[0] + step * i as f64;
             if !((y - expect).abs() <= 1e-3 * step) {
-                let col = fields(text.lines().nth(line - 1).unwrap_or(""))
-                    .first()
-                    .map_or(1, |x| x.0);
                 return Err(at(
                     line,
-                    col,
+                    y_col(line),
                     format!(
                         "the lateral displacement must be a uniform grid: {y} m found where {expect} m was expected (step {step} m)"
                     ),
@@ -353,17 +358,19 @@ impl RsgeoTable {
 fn fields(line: &str) -> Vec<(usize, &str)> {
     let mut out = Vec::new();
     let mut start = None;
+    // columns count characters, not bytes
+    let col = |b: usize| line[..b].chars().count() + 1;
     for (i, ch) in line.char_indices() {
         if ch.is_whitespace() {
             if let Some(s) = start.take() {
-                out.push((s + 1, &line[s..i]));
+                out.push((col(s), &line[s..i]));
             }
         } else if start.is_none() {
             start = Some(i);
         }
     }
     if let Some(s) = start {
-        out.push((s + 1, &line[s..]));
+        out.push((col(s), &line[s..]));
     }
     out
 }

@@ -214,35 +214,69 @@ fn parse_yz(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePoints,
 /// Parse the numbers of a data line; `Err(column)` for the first field that is not a number.
 fn numbers(line: &str) -> Result<Vec<f64>, (usize, String)> {
     let mut out = Vec::new();
-    let mut col = 0usize;
-    for field in line.split(|c: char| c.is_whitespace() || c == ',' || c == ';') {
-        if !field.is_empty() {
-            let v: f64 = field
-                .replace(['D', 'd'], "E")
-                .parse()
-                .map_err(|_| (col, field.to_string()))?;
-            if !v.is_finite() {
-                return Err((col, field.to_string()));
-            }
-            out.push(v);
+    for (col, field) in fields_at(line) {
+        let v: f64 = field
+            .replace(['D', 'd'], "E")
+            .parse()
+            .map_err(|_| (col, field.to_string()))?;
+        if !v.is_finite() {
+            return Err((col, field.to_string()));
         }
-        col += field.len() + 1;
+        out.push(v);
     }
     Ok(out)
 }
 
+/// The fields of a data line (separated by whitespace, `,` or `;`) with their byte offsets.
+fn fields_at(line: &str) -> impl Iterator<Item = (usize, &str)> {
+    line.split(|c: char| c.is_whitespace() || c == ',' || c == ';')
+        .filter(|f| !f.is_empty())
+        .map(move |f| ((f.as_ptr() as usize) - (line.as_ptr() as usize), f))
+}
+
+/// Byte offsets of the fields of a data line, as [`numbers`] splits it.
+fn numbers_at(line: &str) -> Vec<usize> {
+    fields_at(line).map(|(at, _)| at).collect()
+}
+
+/// The end of a file: after its last character.
+fn end_of(path: &Path, text: &str) -> Location {
+    let last = text.rfind('\n').map_or(0, |i| i + 1);
+    Location::line_col(
+        path,
+        text.matches('\n').count() + 1,
+        text[last..].chars().count() + 1,
+    )
+}
+
+/// The one-based column (in characters) of `part`, a sub-slice of the line `raw`, plus the
+/// byte offset `extra` inside it.
+fn col_in(raw: &str, part: &str, extra: usize) -> usize {
+    let start = (part.as_ptr() as usize).saturating_sub(raw.as_ptr() as usize) + extra;
+    let mut b = start.min(raw.len());
+    while !raw.is_char_boundary(b) {
+        b -= 1;
+    }
+    raw[..b].chars().count() + 1
+}
+
+/// The column just after the text of `body` (a sub-slice of `raw`): where a missing value goes.
+fn end_col(raw: &str, body: &str) -> usize {
+    col_in(raw, body, body.trim_end().len())
+}
+
 /// `body` is a sub-slice of `raw`; `col` a byte offset in `body`.
 fn bad_number(path: &Path, line: usize, raw: &str, body: &str, col: usize, field: &str) -> Error {
-    let start = (body.as_ptr() as usize).saturating_sub(raw.as_ptr() as usize);
     Error::input(
-        Location::line_col(path, line, start + col + 1),
+        Location::line_col(path, line, col_in(raw, body, col)),
         format!("'{field}' is not a number"),
     )
 }
 
 /// SIMPACK `.prw`/`.prr`.
 fn parse_simpack(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePoints, Error> {
-    let mut keys: Vec<(String, String, usize)> = Vec::new();
+    // key, value, line and column of the value
+    let mut keys: Vec<(String, String, usize, usize)> = Vec::new();
     let mut points: Vec<[f64; 2]> = Vec::new();
     let mut lines = Vec::new();
     let mut state = 0u8; // 0 before points, 1 inside, 2 after point.end
@@ -259,14 +293,20 @@ fn parse_simpack(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePo
                 if trimmed.eq_ignore_ascii_case("point.begin") {
                     if state == 2 {
                         return Err(Error::input(
-                            Location::line(path, lineno),
+                            Location::line_col(path, lineno, col_in(raw, trimmed, 0)),
                             "a second point.begin: only one profile per file is supported",
                         ));
                     }
                     state = 1;
                     begin_line = lineno;
                 } else if let Some((k, v)) = trimmed.split_once('=') {
-                    keys.push((k.trim().to_ascii_lowercase(), v.trim().to_string(), lineno));
+                    let v = v.trim();
+                    keys.push((
+                        k.trim().to_ascii_lowercase(),
+                        v.to_string(),
+                        lineno,
+                        col_in(raw, v, 0),
+                    ));
                 }
             }
             _ => {
@@ -277,8 +317,13 @@ fn parse_simpack(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePo
                 let v = numbers(trimmed)
                     .map_err(|(c, f)| bad_number(path, lineno, raw, trimmed, c, &f))?;
                 if v.len() < 2 || v.len() > 3 {
+                    // at the value too many, or where the missing one goes
+                    let col = match numbers_at(trimmed).get(3) {
+                        Some(&at) => col_in(raw, trimmed, at),
+                        None => end_col(raw, trimmed),
+                    };
                     return Err(Error::input(
-                        Location::line(path, lineno),
+                        Location::line_col(path, lineno, col),
                         format!(
                             "a SIMPACK point line holds y, z and an optional weight; found {} values",
                             v.len()
@@ -298,8 +343,9 @@ fn parse_simpack(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePo
             ));
         }
         1 => {
+            // at the end of the file, where point.end is missing
             return Err(Error::input(
-                Location::line(path, text.lines().count().max(begin_line)),
+                end_of(path, text),
                 format!(
                     "the file ends inside the point list opened at line {begin_line} (no point.end): truncated file"
                 ),
@@ -307,30 +353,34 @@ fn parse_simpack(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePo
         }
         _ => {}
     }
-    let key = |k: &str| keys.iter().find(|(a, _, _)| a == k);
+    let key = |k: &str| keys.iter().find(|(a, _, _, _)| a == k);
+    // where the value of a key is written
+    let at = |k: &str| {
+        key(k).map_or_else(
+            || Location::file(path),
+            |(_, _, l, c)| Location::line_col(path, *l, *c),
+        )
+    };
     let num = |k: &str, default: f64| -> Result<f64, Error> {
         match key(k) {
             None => Ok(default),
-            Some((_, v, l)) => {
+            Some((_, v, _, _)) => {
                 let v = v.trim_matches('\'').trim();
-                v.replace(['D', 'd'], "E").parse::<f64>().map_err(|_| {
-                    Error::input(
-                        Location::line(path, *l),
-                        format!("{k}: '{v}' is not a number"),
-                    )
-                })
+                v.replace(['D', 'd'], "E")
+                    .parse::<f64>()
+                    .map_err(|_| Error::input(at(k), format!("{k}: '{v}' is not a number")))
             }
         }
     };
     // the header's profile type (the first `type` key: 0 rail, 1 wheel) must match
-    if let Some((_, v, l)) = key("type")
+    if let Some((_, v, _, _)) = key("type")
         && let Ok(t) = v.parse::<i64>()
         && (t == 0 || t == 1)
     {
         let want = i64::from(kind == ProfileKind::Wheel);
         if t != want {
             return Err(Error::input(
-                Location::line(path, *l),
+                at("type"),
                 format!(
                     "this is a SIMPACK {} profile (type = {t}), but a {} profile was asked for",
                     if t == 1 { "wheel" } else { "rail" },
@@ -344,16 +394,16 @@ fn parse_simpack(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePo
         }
     }
     let unit = num("units.len.f", 1.0)?;
-    if unit <= 0.0 {
+    if !(unit > 0.0 && unit.is_finite()) {
         return Err(Error::input(
-            Location::file(path),
-            "units.len.f must be positive",
+            at("units.len.f"),
+            format!("units.len.f must be positive (found {unit})"),
         ));
     }
     let (sy, sz) = (num("shift.y", 0.0)?, num("shift.z", 0.0)?);
     if num("rotate", 0.0)? != 0.0 {
         return Err(Error::input(
-            Location::line(path, key("rotate").map_or(0, |k| k.2)),
+            at("rotate"),
             "SIMPACK 'rotate' is not supported: give the points unrotated (rail inclination is a track parameter)",
         ));
     }
@@ -402,9 +452,11 @@ fn parse_simpack(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePo
 fn parse_miniprof(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfilePoints, Error> {
     let mut in_data = false;
     let mut seen_header = false;
-    let mut column_def: Option<(String, usize)> = None;
-    let mut announced: Option<(usize, usize)> = None;
-    let mut rows: Vec<(Vec<f64>, usize)> = Vec::new();
+    // value, line and column of the value
+    let mut column_def: Option<(String, usize, usize)> = None;
+    let mut announced: Option<(usize, usize, usize)> = None;
+    // values, line and the column after the last value
+    let mut rows: Vec<(Vec<f64>, usize, usize)> = Vec::new();
     let mut commented = 0usize;
     for (i, raw) in text.lines().enumerate() {
         let lineno = i + 1;
@@ -421,16 +473,18 @@ fn parse_miniprof(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfileP
             seen_header = true;
             if let Some((k, v)) = trimmed.split_once('=') {
                 let k = k.trim().to_ascii_lowercase();
+                let v = v.trim();
+                let col = col_in(raw, v, 0);
                 if k == "columndef" {
-                    column_def = Some((v.trim().to_string(), lineno));
+                    column_def = Some((v.to_string(), lineno, col));
                 } else if k == "xypoints" {
-                    let n = v.trim().parse::<usize>().map_err(|_| {
+                    let n = v.parse::<usize>().map_err(|_| {
                         Error::input(
-                            Location::line(path, lineno),
-                            format!("XYPoints: '{}' is not a count", v.trim()),
+                            Location::line_col(path, lineno, col),
+                            format!("XYPoints: '{v}' is not a count"),
                         )
                     })?;
-                    announced = Some((n, lineno));
+                    announced = Some((n, lineno, col));
                 }
             }
             continue;
@@ -444,18 +498,18 @@ fn parse_miniprof(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfileP
         }
         if trimmed.contains('=') {
             return Err(Error::input(
-                Location::line(path, lineno),
+                Location::line_col(path, lineno, col_in(raw, trimmed, 0)),
                 "a header line (key=value) among the profile points",
             ));
         }
         let v = numbers(trimmed).map_err(|(c, f)| bad_number(path, lineno, raw, trimmed, c, &f))?;
         if v.len() < 2 {
             return Err(Error::input(
-                Location::line(path, lineno),
+                Location::line_col(path, lineno, end_col(raw, trimmed)),
                 format!("a profile point needs X and Y; found {} value(s)", v.len()),
             ));
         }
-        rows.push((v, lineno));
+        rows.push((v, lineno, end_col(raw, trimmed)));
     }
     if rows.is_empty() {
         return Err(Error::input(
@@ -463,11 +517,11 @@ fn parse_miniprof(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfileP
             "no profile points found (MiniProf data follow the header after a blank line)",
         ));
     }
-    if let Some((n, l)) = announced
+    if let Some((n, l, c)) = announced
         && rows.len() + commented < n
     {
         return Err(Error::input(
-            Location::line(path, l),
+            Location::line_col(path, l, c),
             format!(
                 "the header announces {n} points but the file holds {}: truncated file",
                 rows.len() + commented
@@ -477,7 +531,7 @@ fn parse_miniprof(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfileP
     // column positions of X and Y
     let (jx, jy) = match &column_def {
         None => (0, 1),
-        Some((def, l)) => {
+        Some((def, l, c)) => {
             let cols: Vec<String> = def
                 .split(',')
                 .map(|c| c.trim().to_ascii_uppercase())
@@ -489,7 +543,7 @@ fn parse_miniprof(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfileP
                 (Some(x), Some(y)) => (x, y),
                 _ => {
                     return Err(Error::input(
-                        Location::line(path, *l),
+                        Location::line_col(path, *l, *c),
                         format!("ColumnDef '{def}' must name the X and Y columns"),
                     ));
                 }
@@ -498,10 +552,10 @@ fn parse_miniprof(path: &Path, text: &str, kind: ProfileKind) -> Result<ProfileP
     };
     let mut points = Vec::with_capacity(rows.len());
     let mut lines = Vec::with_capacity(rows.len());
-    for (v, l) in &rows {
+    for (v, l, end) in &rows {
         if v.len() <= jx.max(jy) {
             return Err(Error::input(
-                Location::line(path, *l),
+                Location::line_col(path, *l, *end),
                 format!(
                     "expected at least {} values (ColumnDef), found {}",
                     jx.max(jy) + 1,

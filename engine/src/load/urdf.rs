@@ -112,14 +112,9 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
         ));
     }
     // positions of elements by (tag, name), and XML syntax errors with their position
-    let doc = roxmltree::Document::parse(&src.text).map_err(|e| {
-        let p = e.pos();
-        Error::input(
-            Location::line_col(&src.path, p.row as usize, p.col as usize),
-            format!("not a well-formed URDF (XML) file: {e}"),
-        )
-    })?;
+    let doc = roxmltree::Document::parse(&src.text).map_err(|e| xml_error(src, &e))?;
     let root_el = doc.root_element();
+    check_depth(src, root_el)?;
     if root_el.tag_name().name() != "robot" {
         return Err(Error::input(
             node_loc(src, root_el),
@@ -129,7 +124,7 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
             ),
         ));
     }
-    let mut where_: HashMap<(String, String), Location> = HashMap::new();
+    let mut where_: HashMap<(String, String), roxmltree::Node<'_, '_>> = HashMap::new();
     for n in root_el.children().filter(roxmltree::Node::is_element) {
         let tag = n.tag_name().name();
         if (tag == "link" || tag == "joint")
@@ -137,14 +132,44 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
         {
             where_
                 .entry((tag.to_string(), name.to_string()))
-                .or_insert_with(|| node_loc(src, n));
+                .or_insert(n);
         }
     }
     let loc_of = |tag: &str, name: &str| {
         where_
             .get(&(tag.to_string(), name.to_string()))
-            .cloned()
-            .unwrap_or_else(|| Location::file(&src.path))
+            .map_or_else(|| Location::file(&src.path), |n| node_loc(src, *n))
+    };
+    // the value of attribute `attr` of the first `child` element (a path of tags) of the link
+    // or joint `name`, where the value to fix is written; the element itself otherwise
+    let attr_loc = |tag: &str, name: &str, child: &[&str], attr: &str| {
+        let Some(&n) = where_.get(&(tag.to_string(), name.to_string())) else {
+            return Location::file(&src.path);
+        };
+        let mut at = Some(n);
+        for c in child {
+            at = at.and_then(|n| {
+                n.children()
+                    .find(|k| k.is_element() && k.tag_name().name() == *c)
+            });
+        }
+        match at.and_then(|n| n.attribute_node(attr)) {
+            Some(a) => {
+                let r = a.range_value();
+                Location::span(src, Span::new(r.start, r.end.max(r.start + 1)))
+            }
+            None => node_loc(src, n),
+        }
+    };
+    let link_names: Vec<&str> = root_el
+        .children()
+        .filter(|n| n.tag_name().name() == "link")
+        .filter_map(|n| n.attribute("name"))
+        .collect();
+    let suggest = |name: &str| {
+        crate::diag::closest(name, &link_names)
+            .map(|l| format!("; did you mean '{l}'?"))
+            .unwrap_or_default()
     };
     // the third-party parser below gives no positions: what it would refuse most often (an
     // attribute that is not a number or a vector of three, a joint without its type, parent or
@@ -168,22 +193,29 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
     for j in &robot.joints {
         if !robot.links.iter().any(|l| l.name == j.parent.link) {
             return Err(Error::input(
-                loc_of("joint", &j.name),
+                attr_loc("joint", &j.name, &["parent"], "link"),
                 format!(
-                    "joint '{}': unknown parent link '{}'",
-                    j.name, j.parent.link
+                    "joint '{}': unknown parent link '{}'{}",
+                    j.name,
+                    j.parent.link,
+                    suggest(&j.parent.link)
                 ),
             ));
         }
         if !robot.links.iter().any(|l| l.name == j.child.link) {
             return Err(Error::input(
-                loc_of("joint", &j.name),
-                format!("joint '{}': unknown child link '{}'", j.name, j.child.link),
+                attr_loc("joint", &j.name, &["child"], "link"),
+                format!(
+                    "joint '{}': unknown child link '{}'{}",
+                    j.name,
+                    j.child.link,
+                    suggest(&j.child.link)
+                ),
             ));
         }
         if joint_of.insert(j.child.link.as_str(), j).is_some() {
             return Err(Error::input(
-                loc_of("joint", &j.name),
+                attr_loc("joint", &j.name, &["child"], "link"),
                 format!("link '{}' is the child of two joints", j.child.link),
             ));
         }
@@ -195,8 +227,12 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
         .collect();
     let [root] = roots.as_slice() else {
         let names: Vec<&str> = roots.iter().map(|l| l.name.as_str()).collect();
+        // the first root is taken for the track frame: the next one is the link to attach
+        let at = names
+            .get(1)
+            .map_or_else(|| Location::file(&src.path), |n| loc_of("link", n));
         return Err(Error::input(
-            Location::file(&src.path),
+            at,
             format!(
                 "a URDF model has one root link (the track frame), found {}: {}",
                 names.len(),
@@ -223,7 +259,7 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
         let lloc = loc_of("link", &link.name);
         if !(m > 0.0 && m.is_finite()) {
             return Err(Error::input(
-                lloc,
+                attr_loc("link", &link.name, &["inertial", "mass"], "value"),
                 format!("link '{}': mass must be positive (found {m})", link.name),
             ));
         }
@@ -258,7 +294,7 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
         let mut pos = [0.0; 3];
         let mut free = [false; 6];
         for j in &chain {
-            let jl = loc_of("joint", &j.name);
+            let jl = attr_loc("joint", &j.name, &["axis"], "xyz");
             let o = apply(&rot, j.origin.xyz.0);
             pos = [pos[0] + o[0], pos[1] + o[1], pos[2] + o[2]];
             rot = mul(&rot, &rpy_matrix(j.origin.rpy.0));
@@ -451,15 +487,44 @@ fn check_element(src: &Arc<SourceFile>, n: roxmltree::Node<'_, '_>) -> Result<()
             ));
         }
     }
-    if tag == "joint" && n.parent().is_some_and(|p| p.tag_name().name() == "robot") {
-        match n.attribute("type") {
-            Some(t) if JOINT_TYPES.contains(&t) => {}
-            Some(t) => {
+    // what the third-party reader requires
+    let required: &[&str] = match tag {
+        "mass" => &["value"],
+        "inertia" => &["ixx", "ixy", "ixz", "iyy", "iyz", "izz"],
+        "limit" => &["velocity"],
+        "link" | "joint" if n.parent().is_some_and(|p| p.tag_name().name() == "robot") => &["name"],
+        _ => &[],
+    };
+    if let Some(a) = required.iter().find(|a| n.attribute(**a).is_none()) {
+        return Err(Error::input(
+            node_loc(src, n),
+            format!("<{tag}> needs the attribute '{a}'"),
+        ));
+    }
+    if tag == "inertial" {
+        for child in ["mass", "inertia"] {
+            if !n.children().any(|c| c.tag_name().name() == child) {
                 return Err(Error::input(
                     node_loc(src, n),
+                    format!("<inertial> lacks its <{child}> element"),
+                ));
+            }
+        }
+    }
+    if tag == "joint" && n.parent().is_some_and(|p| p.tag_name().name() == "robot") {
+        match n.attribute_node("type") {
+            Some(t) if JOINT_TYPES.contains(&t.value()) => {}
+            Some(t) => {
+                let r = t.range_value();
+                return Err(Error::input(
+                    Location::span(src, Span::new(r.start, r.end.max(r.start + 1))),
                     format!(
-                        "unknown joint type '{t}' (expected one of {})",
-                        JOINT_TYPES.join(", ")
+                        "unknown joint type '{}' (expected one of {}){}",
+                        t.value(),
+                        JOINT_TYPES.join(", "),
+                        crate::diag::closest(t.value(), JOINT_TYPES)
+                            .map(|c| format!("; did you mean '{c}'?"))
+                            .unwrap_or_default()
                     ),
                 ));
             }
@@ -479,6 +544,58 @@ fn check_element(src: &Arc<SourceFile>, n: roxmltree::Node<'_, '_>) -> Result<()
                 ));
             }
         }
+    }
+    Ok(())
+}
+
+/// A syntax error of the XML parser at its position; one found at the end of the text (an
+/// element never closed) at the end of the file, where the closing tag is missing.
+fn xml_error(src: &Arc<SourceFile>, e: &roxmltree::Error) -> Error {
+    use roxmltree::Error as X;
+    let loc = match e {
+        X::UnclosedRootNode | X::UnexpectedEndOfStream => {
+            let text = &src.text;
+            let last = text.rfind('\n').map_or(0, |i| i + 1);
+            let line = text.matches('\n').count() + 1;
+            Location::line_col(&src.path, line, text[last..].chars().count() + 1)
+        }
+        X::NoRootNode => Location::file(&src.path),
+        X::DtdDetected => {
+            let at = src.text.find("<!DOCTYPE").unwrap_or(0);
+            Location::span(src, Span::new(at, at + 1))
+        }
+        _ => {
+            let p = e.pos();
+            Location::line_col(&src.path, p.row as usize, p.col as usize)
+        }
+    };
+    // the parser's text ends with its own position, which the location already gives
+    let msg = e.to_string();
+    let msg = match msg.rsplit_once(" at ") {
+        Some((m, pos)) if pos.split(':').all(|n| n.parse::<u32>().is_ok()) => m.to_string(),
+        _ => msg,
+    };
+    Error::input(loc, format!("not a well-formed URDF (XML) file: {msg}"))
+}
+
+/// Deepest element nesting of a URDF file: far beyond any robot (robot, link, inertial,
+/// origin), well within the stack of the third-party reader's recursive descent.
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// Refuse elements nested deeper than [`MAX_XML_DEPTH`] (the root element is at depth 1),
+/// at the first one too deep.
+fn check_depth(src: &Arc<SourceFile>, root: roxmltree::Node<'_, '_>) -> Result<(), Error> {
+    let mut stack = vec![(root, 1usize)];
+    while let Some((n, depth)) = stack.pop() {
+        if depth > MAX_XML_DEPTH {
+            return Err(Error::input(
+                node_loc(src, n),
+                format!("elements nested deeper than {MAX_XML_DEPTH} levels"),
+            ));
+        }
+        // in reverse, so that the first child is visited first
+        let children: Vec<_> = n.children().filter(roxmltree::Node::is_element).collect();
+        stack.extend(children.into_iter().rev().map(|c| (c, depth + 1)));
     }
     Ok(())
 }

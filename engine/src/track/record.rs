@@ -200,29 +200,36 @@ impl TrackRecord {
             ));
         };
         let hline = table.header_line;
+        // the header's names at their own columns
+        let at = |j: usize| crate::textdata::field_location(path, text, hline, j);
         let mut distance_col = None;
         let mut cols: Vec<(Channel, usize)> = Vec::new();
         for (j, name) in header.iter().enumerate() {
             if name.eq_ignore_ascii_case(DISTANCE_COLUMN) {
                 if distance_col.replace(j).is_some() {
                     return Err(Error::input(
-                        Location::line(path, hline),
+                        at(j),
                         format!("column '{name}' appears twice"),
                     ));
                 }
             } else if let Some(c) = Channel::from_column_name(name) {
                 if cols.iter().any(|&(k, _)| k == c) {
                     return Err(Error::input(
-                        Location::line(path, hline),
+                        at(j),
                         format!("column '{name}' appears twice"),
                     ));
                 }
                 cols.push((c, j));
             } else {
+                let mut known = vec![DISTANCE_COLUMN];
+                known.extend(Channel::ALL.iter().map(|c| c.column_name()));
+                let hint = crate::diag::closest(name, &known)
+                    .map(|k| format!("; did you mean '{k}'?"))
+                    .unwrap_or_default();
                 return Err(Error::input(
-                    Location::line(path, hline),
+                    at(j),
                     format!(
-                        "unknown column '{name}' (expected {DISTANCE_COLUMN} and any of {})",
+                        "unknown column '{name}' (expected {DISTANCE_COLUMN} and any of {}){hint}",
                         channel_names()
                     ),
                 ));
@@ -242,8 +249,12 @@ impl TrackRecord {
         }
         let distance = table.column(dcol);
         if let Err((k, msg)) = check_grid(&distance) {
-            let line = table.row_lines.get(k).copied().unwrap_or(hline);
-            return Err(Error::input(Location::line(path, line), msg));
+            // at the distance of the offending row
+            let loc = match table.row_lines.get(k) {
+                Some(&line) => crate::textdata::field_location(path, text, line, dcol),
+                None => Location::line(path, hline),
+            };
+            return Err(Error::input(loc, msg));
         }
         let mut rec = TrackRecord {
             distance,
