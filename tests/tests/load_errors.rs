@@ -845,7 +845,10 @@ fn check_render(c: &Case, dir: &Path, e: &Error) -> Result<(), String> {
 fn every_diagnostic_renders_with_multibyte_text_around_the_error() {
     let mut failures = Vec::new();
     let mut rendered = 0;
-    for (format, cases, read) in catalogue() {
+    let catalogue = catalogue();
+    let total: usize = catalogue.iter().map(|(_, cases, _)| cases.len()).sum();
+    println!("{total} cases in the catalogue");
+    for (format, cases, read) in catalogue {
         for c in &cases {
             let mut all = vec![("as written", c.clone())];
             all.extend(variants(format, c));
