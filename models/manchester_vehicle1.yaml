@@ -95,14 +95,14 @@ templates:
         position: [x + c, 0, r0]
         free: [y, roll, yaw]
         prescribed: {z: track}
-        spin: V / r0
+        spin: rolling
       - name: ws2                 # trailing wheelset
         mass: m_w
         inertia: [Iwx, Iwy, Iwz]
         position: [x - c, 0, r0]
         free: [y, roll, yaw]
         prescribed: {z: track}
-        spin: V / r0
+        spin: rolling
     elements:
       # primary suspension: one three-axis spring-damper per axlebox
       - {name: primary_1l, type: spring_damper, from: {body: ws1, at: [0, b1, 0]},

@@ -56,11 +56,12 @@
     Benchmark Vehicle 1 substitutes (Iwnicki 1998) on a synthetic German-low track, not the
     paper's measured track, and the paper does not give the speed of its simulated PSDs.
   evidence: >-
-    2.84 Hz (with 3.19 and 2.50 Hz close behind) against the measured 4.93 Hz and the paper's
+    3.18 Hz (with 3.02 and 2.50 Hz close behind) against the measured 4.93 Hz and the paper's
     model 4.38 Hz; over track seeds 1-6 (`engine run models/corail.yaml --set track_seed=N`) the
-    strongest peak lies at 2.42-2.98 Hz, so no realisation of the synthetic track comes near;
-    the car-body bounce, which depends on the documented car-body data, agrees within 9 % on
-    every one of those seeds (1.15-1.30 Hz against 1.26 Hz; docs/models.md, Corail).
+    strongest peak lies at 2.67-3.31 Hz on five seeds and at 4.16 Hz (-15.6 %, just outside)
+    on seed 2, so the peak is set by the track realisation as much as by the vehicle; the
+    car-body bounce, which depends on the documented car-body data, agrees within 9 % on every
+    one of those seeds (1.15-1.30 Hz against 1.26 Hz; docs/models.md, Corail).
   date: 2026-12-22
 
 - case: touati2018.corail.psd_peaks
@@ -69,8 +70,8 @@
     The substitute (Manchester Benchmark Vehicle 1) primary and secondary suspension, as for the
     wheelset lateral peak.
   evidence: >-
-    3.22 Hz against the measured 4.67 Hz and the paper's model 4.30 Hz; over track seeds 1-6
-    the strongest peak lies at 2.67-4.12 Hz (seed 4 would pass, -11.8 %), a spread that shows
+    3.20 Hz against the measured 4.67 Hz and the paper's model 4.30 Hz; over track seeds 1-6
+    the strongest peak lies at 2.69-4.11 Hz (seed 4 would pass, -12.0 %), a spread that shows
     the peak of a 55 s record is set by the track realisation as much as by the vehicle
     (docs/models.md, Corail).
   date: 2026-12-22

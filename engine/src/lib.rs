@@ -21,6 +21,7 @@ pub mod ode;
 pub mod output;
 pub mod pipeline;
 pub mod postprocess;
+pub mod rolling;
 pub mod simulate;
 pub mod spec;
 pub mod stability;

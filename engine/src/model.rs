@@ -68,6 +68,8 @@ pub struct ElementEntry {
     /// ([`Model::on_ideal_track`]).
     pub element: Arc<dyn ForceElement>,
     pub emitted: Emitted,
+    /// Where the model file defines it (for warnings about it).
+    pub loc: crate::diag::Location,
 }
 
 /// An output channel.

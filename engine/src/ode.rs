@@ -60,3 +60,21 @@ impl OdeSystem for ModelOde<'_> {
         }
     }
 }
+
+/// Parse an integrator name (see [`Method::NAMES`]); an unknown one is an input error listing
+/// the known names and the closest.
+pub fn parse_method(name: &str) -> Result<solvers::Method, crate::diag::Error> {
+    use solvers::Method;
+    Method::parse(name).ok_or_else(|| {
+        crate::diag::Error::input(
+            crate::diag::Location::None,
+            format!(
+                "unknown integrator '{name}' (expected one of {}){}",
+                Method::NAMES.join(", "),
+                crate::diag::closest(name, &Method::NAMES)
+                    .map(|m| format!("; did you mean '{m}'?"))
+                    .unwrap_or_default()
+            ),
+        )
+    })
+}

@@ -43,7 +43,10 @@ pub fn load_spec(path: &Path, set: &[String]) -> Result<Spec, Error> {
 /// Load and compile a model file of any supported format, with parameter overrides
 /// `name=value`.
 pub fn load_model(path: &Path, set: &[String]) -> Result<Model, Error> {
-    crate::compile::compile(&load_spec(path, set)?)
+    let mut model = crate::compile::compile(&load_spec(path, set)?)?;
+    let rolling = crate::rolling::static_creep_warnings(&model);
+    model.warnings.extend(rolling);
+    Ok(model)
 }
 
 /// The default output directory of a model file: `out/<file stem>`.
@@ -178,21 +181,7 @@ fn positive(v: Option<f64>, what: &str) -> Result<Option<f64>, Error> {
     }
 }
 
-/// Parse an integrator name (see [`Method::NAMES`]).
-pub fn parse_method(name: &str) -> Result<Method, Error> {
-    Method::parse(name).ok_or_else(|| {
-        Error::input(
-            Location::None,
-            format!(
-                "unknown integrator '{name}' (expected one of {}){}",
-                Method::NAMES.join(", "),
-                crate::diag::closest(name, &Method::NAMES)
-                    .map(|m| format!("; did you mean '{m}'?"))
-                    .unwrap_or_default()
-            ),
-        )
-    })
-}
+pub use crate::ode::parse_method;
 
 impl RunOptions {
     fn simulate_options(&self, out_dir: &Path) -> Result<simulate::RunOptions, Error> {
@@ -229,9 +218,11 @@ pub fn run_model(opts: &RunOptions) -> Result<RunOutcome, RunFailure> {
     let spec = stages
         .time(Stage::Load, || load_spec(&opts.model, &opts.set))
         .map_err(|e| fail!(e))?;
-    let model = stages
+    let mut model = stages
         .time(Stage::Compile, || crate::compile::compile(&spec))
         .map_err(|e| fail!(e))?;
+    let rolling = crate::rolling::static_creep_warnings(&model);
+    model.warnings.extend(rolling);
     warnings.clone_from(&model.warnings);
     drop(spec);
     let out_dir = opts

@@ -536,10 +536,13 @@ mod tests {
     #[test]
     fn speed_override_follows_a_speed_parameter_or_replaces_the_expression() {
         let spec = crate::load::load_model(&shipped("wheelset.yaml")).unwrap();
-        // `speed: V` and `spin: V / r0`: the parameter V is set, so the spin follows
+        // `speed: V` and the rolling spin V / r_c: the parameter V is set, so the spin follows
         let m = crate::compile::compile(&spec_at_speed(&spec, 20.0)).unwrap();
         assert_eq!(m.speed, 20.0);
-        assert!((m.bodies[0].spin - 20.0 / 0.445).abs() < 1e-9);
+        let m40 = crate::compile::compile(&spec_at_speed(&spec, 40.0)).unwrap();
+        assert!((m40.bodies[0].spin / m.bodies[0].spin - 2.0).abs() < 1e-12);
+        // r_c: the centred S1002/54E1 contact, within a millimetre of the taping-line 0.445 m
+        assert!((20.0 / m.bodies[0].spin - 0.445).abs() < 1e-3);
         let mut s2 = spec.clone();
         s2.speed = Some(ExprSrc {
             text: "2 * V".into(),

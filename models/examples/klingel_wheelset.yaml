@@ -27,12 +27,11 @@ parameters:
   gauge: 1.435        # m, nominal gauge (EN 13848-1)
   # Factor on Kalker's creep coefficients: Klingel's motion is the limit of infinite creep
   # coefficients; with ×1000 (f ≈ 1e10 N) the inertia terms, relative m V ω / f ≈ 1e-5, are
-  # negligible. Measured, though: at higher speed the wavelength grows (λ = 0.05: V/f =
-  # 16.12 m at 10 m/s, 16.25 m at 40 m/s, against 16.10 m of the kinematics), whatever the
-  # factor (×10 … ×1000): the wheelset's lateral inertia and gyroscopic moment transfer load
-  # between the wheels, and the load changes the static longitudinal creep forces that the
-  # spin V/r0 leaves (the contact's rolling radius on the rail crown is 0.44492 m, not r0);
-  # Klingel's kinematics have neither — see stability.klingel.modes.
+  # negligible. The wheelset rolls at the rolling radius of its contact (the default spin;
+  # on the rail crown 0.44492 m, not r0): with the nominal V/r0 instead, the static
+  # longitudinal creep forces that spin leaves, changed by the load the lateral inertia and
+  # gyroscopic moment move between the wheels, lengthen the wavelength with speed (λ = 0.05:
+  # 16.25 m at 40 m/s against 16.10 m) — see stability.klingel.modes.
   creep_scale: 1000
 
 speed: V
@@ -44,7 +43,7 @@ bodies:
     position: [0, 0, r0]
     free: [y, roll, yaw]
     prescribed: {z: track}
-    spin: V / r0
+    spin: rolling
 
 elements:
   - name: contact

@@ -32,7 +32,7 @@ bodies:
     position: [0, 0, r0]
     free: [y, roll, yaw]
     prescribed: {z: track}
-    spin: V / r0
+    spin: rolling
 
 elements:
   - name: contact

@@ -69,11 +69,7 @@ fn a_huge_synthetic_track_is_refused_with_the_limit() {
         &["length 1e9 m", "samples", "1e7"],
     );
     let m = base.replace("  dx: 0.25 ", "  dx: 1e-9 ");
-    assert_input_error(
-        &m,
-        line_of(&m, old),
-        &["dx 1e-9 m", "samples", "1e7"],
-    );
+    assert_input_error(&m, line_of(&m, old), &["dx 1e-9 m", "samples", "1e7"]);
 }
 
 #[test]

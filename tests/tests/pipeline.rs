@@ -90,12 +90,10 @@ fn the_ideal_track_copy_linearises_like_the_model_compiled_without_its_track() {
     );
     // and the model on its track without a run-in is another one: the rails are not zero
     // under the wheels (with the run-in they are, at the start)
-    let no_run_in = engine::pipeline::load_spec(
-        &repo_path("models/corail.yaml"),
-        &["run_in=0".to_string()],
-    )
-    .unwrap();
-    let on_track = engine::stability::linearise(&engine::compile::compile(&no_run_in).unwrap())
-        .unwrap();
+    let no_run_in =
+        engine::pipeline::load_spec(&repo_path("models/corail.yaml"), &["run_in=0".to_string()])
+            .unwrap();
+    let on_track =
+        engine::stability::linearise(&engine::compile::compile(&no_run_in).unwrap()).unwrap();
     assert_ne!(on_track.state, lm.lin.state);
 }

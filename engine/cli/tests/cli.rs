@@ -172,9 +172,11 @@ fn numerical_failure_names_time_and_states_and_keeps_results() {
 
 /// A case built to derail. The single wheelset of Touati et al. 2018 (shipped model), centred,
 /// is pushed sideways by a force ramped up to 20 kN over 1 s — far above what its own
-/// 19.6 kN weight can hold — until the flanging wheel's Y/Q reaches Nadal's limit
-/// (flange angle of the profile, μ = 0.4). The run must stop there with a message naming
-/// the element, the wheel and the limit, exit code 3, and keep the results up to the stop.
+/// 19.6 kN weight can hold. Against its flange it tips and its right wheel unloads: that
+/// wheel's Y/Q = Y/N (0.7 at most while both wheels carry load) passes Nadal's limit (flange
+/// angle of the profile, μ = 0.4) within a millisecond as N falls toward lift-off, near
+/// t = 0.41 s. The run must stop there with a message naming the element, the wheel and the
+/// limit, exit code 3, and keep the results up to the stop.
 #[test]
 fn derailment_event_stops_a_wheelset_pushed_onto_its_flange() {
     let (dir, p) = write_model("derail.yaml", &derailing_wheelset());
@@ -206,16 +208,31 @@ fn derailment_event_stops_a_wheelset_pushed_onto_its_flange() {
         .map(|x| x.parse().unwrap())
         .collect();
     assert!(csv.lines().count() > 10, "results before the stop are kept");
+    // kept up to the stop: the last sample lies within one output interval (2 ms) of it, still
+    // below the limit the message quotes (the quotient rises from 0.42 to it within that
+    // interval)
+    let stop: f64 = err
+        .split("integration ended at t = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no stop time in {err}"));
     assert!(
-        last[0] > 0.05 && last[col] > 0.9,
-        "stopped at t = {} with Y/Q = {}",
-        last[0],
-        last[col]
+        last[0] > 0.05 && stop - last[0] <= 0.002 + 1e-9,
+        "stopped at t = {stop}, last sample at t = {}",
+        last[0]
     );
+    let limit: f64 = err
+        .split("right wheel above ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no limit in {err}"));
+    assert!(last[col] < limit, "Y/Q {} at the last sample", last[col]);
 }
 
 /// The shipped single wheelset, centred, pushed sideways by a force ramp of 20 kN over 1 s: it climbs
-/// onto its right flange and the derailment event stops the run near t = 0.29 s.
+/// onto its flange and a model event stops the run near t = 0.41 s.
 fn derailing_wheelset() -> String {
     let shipped = model_text("models/examples/wheelset.yaml");
     let push = "\n  - {name: push, type: force_law, from: ground, to: ws, direction: y, \
@@ -246,8 +263,13 @@ fn derailment_event_stops_every_integrator_at_the_same_place() {
         ]);
         let err = text(&o.stderr);
         assert_eq!(o.status.code(), Some(3), "{method}: {err}");
+        // the right wheel unloads as the wheelset climbs: its Y/Q = Y/N rises without bound
+        // as N falls, and its lift-off follows within a fraction of a millisecond; a method
+        // stepping across both sees the lift-off first (the explicit ones here), the others the
+        // quotient, both of the same wheel at the same moment
         assert!(
-            err.contains("contact: derailment quotient Y/Q of the right wheel above"),
+            err.contains("contact: derailment quotient Y/Q of the right wheel above")
+                || err.contains("contact: lift-off of the right wheel"),
             "{method}: {err}"
         );
         let t: f64 = err
@@ -353,4 +375,41 @@ fn run_report_has_the_linear_modes_of_the_corail() {
         again, report,
         "the analysis was redone with another segment length"
     );
+}
+
+#[test]
+fn check_warns_of_longitudinal_creep_on_a_perfect_track_and_names_the_element() {
+    // the shipped Corail rolls on its contacts: no static creep
+    let o = engine(&["check", "models/corail.yaml"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let err = text(&o.stderr);
+    assert!(!err.contains("longitudinal creep"), "{err}");
+    // a spin from a radius the S1002/54E1 contact does not roll on: 1 − 0.44477/0.46 ≈ 3.3e-2
+    let m = model_text("models/corail.yaml");
+    assert!(m.contains("spin: rolling"));
+    let (_dir, p) = write_model("corail.yaml", &m.replace("spin: rolling", "spin: V / 0.46"));
+    let o = engine(&["check", p.to_str().unwrap()]);
+    assert!(
+        o.status.success(),
+        "a warning is not an error: {}",
+        text(&o.stderr)
+    );
+    let err = text(&o.stderr);
+    for name in [
+        "front.contact1",
+        "front.contact2",
+        "rear.contact1",
+        "rear.contact2",
+    ] {
+        let line = err
+            .lines()
+            .find(|l| l.contains(&format!("wheel_rail '{name}'")))
+            .unwrap_or_else(|| panic!("no warning for {name}: {err}"));
+        assert!(
+            line.contains("corail.yaml:") && line.contains(": warning: "),
+            "{line}"
+        );
+        assert!(line.contains("creepage 3.31"), "{line}");
+        assert!(line.contains("V / Ω = 0.46000 m"), "{line}");
+    }
 }

@@ -6,9 +6,7 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use crate::contact::command::{
-    ProfileOptions, ProfileSource, parse_inclination, unknown_profile,
-};
+use crate::contact::command::{ProfileOptions, ProfileSource, parse_inclination, unknown_profile};
 use crate::contact::creep_force::{ContactMechanics, CreepLaw, PolachParams};
 use crate::contact::dytsi::{RsgeoTable, is_rsgeo_path};
 use crate::contact::element::{NormalContact, TableColumns, WheelRail};
@@ -610,9 +608,11 @@ impl Ctx<'_> {
                 ),
             ));
         }
-        let r0 = 0.5 * (columns.nominal_radius[0] + columns.nominal_radius[1]);
+        // rolling without longitudinal creepage at the centred position: the mean rolling
+        // radius of the two contacts there, not the nominal (taping-line) radius, which the
+        // contact of a worn or inclined profile pair need not touch
         let spin = if body.spin == 0.0 {
-            self.speed / r0
+            self.speed / columns.centred_rolling_radius()
         } else {
             body.spin
         };

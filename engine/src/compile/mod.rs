@@ -125,7 +125,8 @@ fn compile_located(spec: &Spec) -> Result<Model, Error> {
         .map(|fe| ectx.build(fe))
         .collect::<Result<Vec<_>, _>>()?;
     drop(ectx);
-    // a wheelset without a given spin rolls at V / r0 of its wheel–rail contact
+    // a wheelset without a given spin rolls at V / r of its wheel–rail contact, r the rolling
+    // radius of the centred contact
     for el in &built {
         if let Some((b, spin)) = el.spins_body()
             && bodies[b.index()].spin == 0.0
@@ -311,9 +312,11 @@ fn compile_located(spec: &Spec) -> Result<Model, Error> {
     let element_entries: Vec<ElementEntry> = built
         .into_iter()
         .zip(emitted)
-        .map(|(element, emitted)| ElementEntry {
+        .zip(&flat_elements)
+        .map(|((element, emitted), fe)| ElementEntry {
             element: element.into(),
             emitted,
+            loc: fe.spec.name.loc.clone(),
         })
         .collect();
 
@@ -603,7 +606,11 @@ fn build_body(
             j
         }
     };
-    let spin = scopes.eval_or(s, spec.spin.as_ref(), 0.0)?;
+    // `spin: rolling` is the default written out: a wheelset's wheel–rail element sets it
+    let spin = match &spec.spin {
+        Some(e) if e.text.trim() == "rolling" => 0.0,
+        other => scopes.eval_or(s, other.as_ref(), 0.0)?,
+    };
     Ok(Body {
         id,
         name: fb.name.clone(),
@@ -831,7 +838,7 @@ fn build_settings(spec: &Spec, scopes: &Scopes) -> Result<Settings, Error> {
         };
     let method = match &s.integrator {
         None => Method::Bdf,
-        Some(n) => crate::pipeline::parse_method(&n.value).map_err(|e| match e {
+        Some(n) => crate::ode::parse_method(&n.value).map_err(|e| match e {
             Error::Input(mut d) => {
                 d.location = n.loc.clone();
                 Error::Input(d)

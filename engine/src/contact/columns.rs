@@ -215,6 +215,13 @@ impl PackedColumns {
 }
 
 impl TableColumns {
+    /// The mean rolling radius of the two contacts with the wheelset centred on the ideal
+    /// track (y = 0) [m]: the radius at which it rolls without longitudinal creepage.
+    pub fn centred_rolling_radius(&self) -> f64 {
+        0.5 * (self.radius[0].eval(0.0, TableKind::Value)
+            + self.radius[1].eval(0.0, TableKind::Value))
+    }
+
     /// The columns [`PackedColumns`] holds, in its order.
     fn packed_order(&self) -> [&ColumnTable; PACKED] {
         let w = |i: usize| {

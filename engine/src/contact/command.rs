@@ -72,7 +72,11 @@ pub fn unknown_profile(given: &str, path: &Path, what: &str) -> Option<String> {
         .map(|b| b.split('(').next().unwrap_or(b))
         .collect();
     // the UIC names of the rails EN 13674-1 renamed
-    let renamed = match given.to_ascii_uppercase().replace([' ', '_', '-'], "").as_str() {
+    let renamed = match given
+        .to_ascii_uppercase()
+        .replace([' ', '_', '-'], "")
+        .as_str()
+    {
         "UIC60" if what == "rail" => Some("60E1"),
         "UIC54" if what == "rail" => Some("54E1"),
         _ => None,

@@ -638,7 +638,9 @@ impl Ctx {
         };
         let text = &self.src.text;
         let start = span.start.min(text.len());
-        let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i + 1);
+        let line_end = text[start..]
+            .find('\n')
+            .map_or(text.len(), |i| start + i + 1);
         let mut end = text.len();
         let mut at = line_end;
         for line in text[line_end..].split_inclusive('\n') {

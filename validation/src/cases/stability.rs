@@ -56,13 +56,14 @@
 //!   Jacobian and eigen-solver. What the model shows (the notes give the numbers): at speed
 //!   the wheelset's lateral inertia force and gyroscopic moment, carried by the creep forces at
 //!   rail level, roll it against its contacts (ε) and move load between the wheels (ΔN ∝ V²).
-//!   The spin is held at V/r0 with the nominal r0, not the contact's rolling radius r_c, so
-//!   both wheels roll with a static longitudinal creepage ξx0 (of order 10⁻⁴ here) and force
-//!   Fx0 = −f11 ξx0; the load transfer changes it in opposite senses on the two wheels (the
-//!   μ11 Fx0 term), a yaw moment that lengthens the wavelength about as V². Relative to the
-//!   yaw creep moment 2 f11 b λe y/R0 it is ∝ ξx0 ΔN/(N0 λe y), the same at any creep factor.
-//!   With Ω = V/r_c the model's wavelength at 40 m/s is within 0.1 % of Klingel's with the
-//!   roll rate: Klingel's kinematics have neither loads nor that creepage.
+//!   The spin is the engine's default rolling spin Ω = V/r_c, r_c the contact's rolling radius
+//!   at y = 0, so neither wheel carries a static longitudinal creepage. With the nominal spin
+//!   V/r0 instead (r0 the taping-line radius) both wheels would roll with ξx0 = 1 − r_c Ω/V
+//!   (of order 10⁻⁴ here) and a force Fx0 = −f11 ξx0; the load transfer changes it in
+//!   opposite senses on the two wheels (the μ11 Fx0 term), a yaw moment that lengthens the
+//!   wavelength about as V², relative to the yaw creep moment 2 f11 b λe y/R0 ∝ ξx0 ΔN/(N0 λe
+//!   y), the same at any creep factor (the notes give the numbers). Klingel's kinematics have
+//!   neither loads nor that creepage.
 //!
 //!   The model follows the element's first-order formulation, forces and creepages in track
 //!   axes, so the damping checks test the element against that formulation. Turning the
@@ -575,28 +576,29 @@ fn klingel_modes() -> Result<Outcome, Error> {
                 ..w
             },
         )?;
-        let (free_rolling, _) = wickens_kinematic(
-            &g,
-            &FreeWheelset {
-                omega: w.speed / g.r0,
-                ..w
-            },
-        )?;
-        let xi_x0 = 1.0 - g.r0 * w.omega / w.speed;
+        // the nominal spin V/r0 (taping-line radius) instead of the rolling spin
+        let nominal_spin = FreeWheelset {
+            omega: w.speed / R0,
+            ..w
+        };
+        let (nominal, _) = wickens_kinematic(&g, &nominal_spin)?;
+        let xi_x0 = 1.0 - g.r0 / R0;
         let f11 = wheel_contact(&g, static_load(&g, &w), w.creep_scale)?.f[0];
         notes.push(format!(
             "λ = {lambda}: the linear model at {} m/s gives V/f = {full:.3} m ({:+.2} % from \
              Klingel with the roll rate); without its gyroscopic terms (Iyy = 0) {no_gyro:.3} m; \
-             with the creep coefficients ×10 instead of ×{} {creep_10:.3} m; with the spin \
-             matched to the table's rolling radius (Ω = V/r_c instead of V/r0) {free_rolling:.3} m. \
-             The model's spin V/r0 leaves a static longitudinal creepage ξx0 = 1 − r_c Ω/V = \
-             {xi_x0:.3e} on both wheels (a creep force f11 ξx0 = {:.0} kN per wheel at the \
-             ×{} coefficients); the load moved between the wheels by the inertial and \
-             gyroscopic roll moments changes that force (f11 ∝ N^(2/3)) in opposite senses on \
-             the two wheels, a yaw moment that lengthens the wavelength",
+             with the creep coefficients ×10 instead of ×{} {creep_10:.3} m; with the nominal \
+             spin V/r0 (r0 = {R0} m) instead of the rolling spin V/r_c (r_c = {:.5} m) \
+             {nominal:.3} m ({:+.2} %). The nominal spin leaves a static longitudinal creepage \
+             ξx0 = 1 − r_c/r0 = {xi_x0:.3e} on both wheels (a creep force f11 ξx0 = {:.0} kN per \
+             wheel at the ×{} coefficients); the load moved between the wheels by the inertial \
+             and gyroscopic roll moments changes that force (f11 ∝ N^(2/3)) in opposite senses \
+             on the two wheels, a yaw moment that lengthens the wavelength",
             MODEL_SPEEDS[1],
             100.0 * (full / klingel[1].2 - 1.0),
             w.creep_scale,
+            g.r0,
+            100.0 * (nominal / klingel[1].2 - 1.0),
             f11 * xi_x0 * 1e-3,
             w.creep_scale,
         ));

@@ -1,0 +1,68 @@
+//! A perfect track carries no creep force: every shipped model's wheelsets, at the static
+//! equilibrium on the ideal track, roll without longitudinal creepage (their default spin is
+//! the rolling radius of the centred contact), and the warning for a spin that does not match
+//! is given exactly when the creepage or force is above its limit.
+
+use engine::rolling::{CREEPAGE_LIMIT, static_creep_warnings};
+use engine::simulate::static_equilibrium;
+use engine_tests::repo_path;
+
+/// Every shipped model with a wheel–rail element.
+const MODELS: &[&str] = &[
+    "models/corail.yaml",
+    "models/manchester_vehicle1.yaml",
+    "models/cooperrider.yaml",
+    "models/examples/corail_pair.yaml",
+    "models/examples/wheelset.yaml",
+    "models/examples/wheelset_no_creep.yaml",
+    "models/examples/klingel_wheelset.yaml",
+    "models/examples/suspended_wheelset_conical.yaml",
+    "models/examples/suspended_wheelset_s1002.yaml",
+];
+
+#[test]
+fn shipped_wheelsets_roll_without_longitudinal_creep_on_the_ideal_track() {
+    for file in MODELS {
+        let model = engine::pipeline::load_model(&repo_path(file), &[]).unwrap();
+        let ideal = model.on_ideal_track();
+        let m = ideal.as_ref().unwrap_or(&model);
+        let eq = static_equilibrium(m).unwrap();
+        let mut wheels = 0;
+        for e in &m.elements {
+            for ch in &e.emitted.channels {
+                if ch.name.ends_with(".xi_x") {
+                    let xi = m.graph.eval(ch.node, &eq.state, 0.0);
+                    // the DYTSI model keeps DYTSI's spin V / r_tab0, r_tab0 rounded to 0.1 µm
+                    assert!(
+                        xi.abs() < 1e-6,
+                        "{file}: {} {}: ξx = {xi:e}",
+                        e.element.name(),
+                        ch.name
+                    );
+                    wheels += 1;
+                }
+            }
+        }
+        assert!(wheels >= 2, "{file}: no wheel creepage channels");
+        assert!(model.warnings.is_empty(), "{file}: {:?}", model.warnings);
+        assert!(static_creep_warnings(&model).is_empty(), "{file}");
+    }
+}
+
+#[test]
+fn a_nominal_spin_on_s1002_gets_one_warning_per_element_with_the_creepage() {
+    let spec_text =
+        std::fs::read_to_string(repo_path("models/examples/suspended_wheelset_s1002.yaml"))
+            .unwrap()
+            .replace("spin: rolling", "spin: V / r0");
+    let m = engine_tests::compile_text(&spec_text).unwrap();
+    let w = static_creep_warnings(&m);
+    assert_eq!(w.len(), 1, "{w:?}");
+    // S1002/54E1 1:20 rolls 0.23 mm below the taping line: 1 − 0.44477/0.445 ≈ 5.2e-4
+    let msg = &w[0].message;
+    assert!(
+        msg.contains("wheel_rail 'contact'") && msg.contains("creepage 5.1"),
+        "{msg}"
+    );
+    assert!(5.1e-4 > CREEPAGE_LIMIT);
+}
