@@ -28,3 +28,4 @@ pub mod stability;
 pub mod stability_study;
 pub mod textdata;
 pub mod track;
+pub mod yaml_error;

@@ -15,8 +15,6 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use solvers::Method;
-
 use crate::diag::{Error, Location};
 use crate::model::Model;
 use crate::postprocess::{self, PostProcessed, RunEnd};
@@ -117,7 +115,7 @@ pub struct RunOptions {
     pub out_dir: Option<PathBuf>,
     /// Simulated duration [s].
     pub duration: Option<f64>,
-    /// Integrator name (see [`Method::NAMES`]).
+    /// Integrator name (see [`solvers::Method::NAMES`]).
     pub integrator: Option<String>,
     pub rtol: Option<f64>,
     pub atol: Option<f64>,

@@ -6,6 +6,14 @@
 //! diagnostic as on a terminal, also with multi-byte text and a byte-order mark around the
 //! error.
 
+// Test inputs are built with `format!` for readability; the names compared are the
+// catalogue's own lower-case file names.
+#![allow(
+    clippy::format_push_string,
+    clippy::format_collect,
+    clippy::case_sensitive_file_extension_comparisons
+)]
+
 use std::panic::AssertUnwindSafe;
 use std::path::Path;
 

@@ -64,5 +64,5 @@ fn a_nominal_spin_on_s1002_gets_one_warning_per_element_with_the_creepage() {
         msg.contains("wheel_rail 'contact'") && msg.contains("creepage 5.1"),
         "{msg}"
     );
-    assert!(5.1e-4 > CREEPAGE_LIMIT);
+    const { assert!(5.1e-4 > CREEPAGE_LIMIT) };
 }

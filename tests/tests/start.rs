@@ -151,7 +151,7 @@ fn the_corail_and_a_train_of_two_start_and_complete_on_100_tracks_of_4_lengths()
         .flat_map(|f| (1..=100).flat_map(move |s| SECTIONS.map(|l| (f, s, l))))
         .collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
-    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let threads = std::thread::available_parallelism().map_or(2, std::num::NonZero::get);
     std::thread::scope(|sc| {
         for _ in 0..threads {
             sc.spawn(|| {

@@ -102,9 +102,10 @@ struct Set {
 
 /// Check the invariants of a results directory after a kill. `before` is the channels hash
 /// there before this run started, `killed` every process killed so far (all ended).
+#[allow(clippy::naive_bytecount)] // a test counting lines needs no dependency
 fn check_set(dir: &Path, before: Option<&str>, killed: &HashSet<u32>, ctx: &str) -> Set {
     for n in names(dir) {
-        if n.ends_with(".tmp") {
+        if Path::new(&n).extension().is_some_and(|e| e == "tmp") {
             let owner = tmp_owner(&n).unwrap_or_else(|| panic!("{ctx}: stray {n}"));
             assert!(
                 killed.contains(&owner),

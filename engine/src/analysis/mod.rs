@@ -236,7 +236,7 @@ impl AnalysisConfig {
             serde_json::from_str(&src.text).map_err(|e| json_error(&src, &e))?
         } else {
             serde_saphyr::from_str(&src.text)
-                .map_err(|e| crate::load::yaml::yaml_error(&src, &e))?
+                .map_err(|e| crate::yaml_error::yaml_error(&src, &e))?
         };
         cfg.check_values().map_err(|(keys, msg)| {
             let loc = value_span(&src.text, &keys)
@@ -373,7 +373,7 @@ fn json_error(src: &std::sync::Arc<SourceFile>, e: &serde_json::Error) -> Error 
     let msg = raw
         .rsplit_once(" at line ")
         .map_or(raw.as_str(), |(m, _)| m);
-    let msg = crate::load::yaml::tidy_serde_message(msg);
+    let msg = crate::yaml_error::tidy_serde_message(msg);
     let mut at = last;
     let value = msg.starts_with("wrong type") || msg.starts_with("unknown variant");
     if let Some(key) = msg
@@ -931,8 +931,8 @@ mod tests {
         let y = dir.path().join("a.yaml");
         std::fs::write(&y, "psd:\n  segment_s: 5\n  windw: hann\n").unwrap();
         let e = AnalysisConfig::read(&y).unwrap_err();
-        // saphyr places an unknown key at its mapping (line 2), not at the key itself
-        assert!(e.to_string().contains("a.yaml:2:"), "{e}");
+        // the unknown key itself
+        assert!(e.to_string().contains("a.yaml:3:3:"), "{e}");
         assert!(e.to_string().contains("windw"), "{e}");
         let j = dir.path().join("a.json");
         std::fs::write(&j, "{\"lowpass_hz\": 8,\n \"peak_count\": -1}").unwrap();

@@ -743,7 +743,8 @@ mod tests {
         let f = write(&dir, "cut.prr", &cut);
         let e = read_rail(&f, ProfileFormat::Auto).unwrap_err().to_string();
         assert!(
-            e.contains("cut.prr:200:1:") && e.contains("truncated"),
+            // the end of the file: after the last character of line 200
+            e.contains("cut.prr:200:29:") && e.contains("truncated"),
             "{e}"
         );
         // a malformed number
@@ -765,7 +766,8 @@ mod tests {
         let f = write(&dir, "cut.ban", &cut);
         let e = read_rail(&f, ProfileFormat::Auto).unwrap_err().to_string();
         assert!(
-            e.contains("cut.ban:7:1:") && e.contains("announces 495 points"),
+            // the announced count
+            e.contains("cut.ban:7:10:") && e.contains("announces 495 points"),
             "{e}"
         );
         // a wheel whose tread folds back (two points swapped)

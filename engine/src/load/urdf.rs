@@ -668,7 +668,8 @@ mod tests {
             (CAR.replace("</robot>", ""), "m.urdf:", "well-formed"),
             (
                 CAR.replace("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 1 1\"/>"),
-                "m.urdf:17:3",
+                // the attribute's value
+                "m.urdf:19:16",
                 "axis must lie along",
             ),
             (
@@ -681,7 +682,7 @@ mod tests {
                 "m.urdf:3:3",
                 "track frame",
             ),
-            (CAR.replace("parent link=\"world\"", "parent link=\"wrld\""), "m.urdf:12:3", "unknown parent link 'wrld'"),
+            (CAR.replace("parent link=\"world\"", "parent link=\"wrld\""), "m.urdf:14:19", "unknown parent link 'wrld'"),
             ("<robot name=\"x\"><link name=\"a\"/><link name=\"b\"/></robot>".into(), "m.urdf", "one root link"),
         ];
         for (text, prefix, words) in cases {

@@ -66,7 +66,11 @@ impl ChannelsId {
             }
             hash.update(&buf[..n]);
             bytes += n as u64;
-            lines += buf[..n].iter().filter(|&&b| b == b'\n').count();
+            // a line count of a 64 KiB buffer does not justify a dependency
+            #[allow(clippy::naive_bytecount)]
+            {
+                lines += buf[..n].iter().filter(|&&b| b == b'\n').count();
+            }
         }
         Ok(Self {
             rows: lines.saturating_sub(1),

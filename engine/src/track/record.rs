@@ -480,7 +480,7 @@ mod tests {
         let cases: [(&str, &str); 10] = [
             (
                 "distance_m,level_mm\n0,1\n",
-                "rec.csv:1:1: unknown column 'level_mm'",
+                "rec.csv:1:12: unknown column 'level_mm'",
             ),
             (
                 "longitudinal_level_left_mm,gauge_mm\n0,1\n",
@@ -513,7 +513,7 @@ mod tests {
             ),
             (
                 "distance_m,gauge_mm,gauge_mm\n0,1,1\n1,2,2\n",
-                "rec.csv:1:1: column 'gauge_mm' appears twice",
+                "rec.csv:1:21: column 'gauge_mm' appears twice",
             ),
         ];
         for (text, expected) in cases {
