@@ -14,16 +14,20 @@
 #        LGPL-3.0; its reader and the column meanings: engine/src/contact/dytsi.rs).
 # DYTSI (D. Bigoni, DTU) is LGPL-3.0; only numbers are taken from it, no code.
 #
-# Degrees of freedom, as close to DYTSI's CooperriderOrthogonalModel as the engine allows:
-# car body and both bogie frames in lateral, vertical, roll, pitch and yaw (DYTSI's Y, Z, PHI,
-# CHI, PSI); wheelsets in lateral, vertical, roll and yaw (Y, Z, PHI, PSI) with elastic normal
-# contact (DYTSI's wheelset Z and PHI are free and the normal force is Hertzian, [W]) = 31.
+# Degrees of freedom, as DYTSI's CooperriderOrthogonalModel has them: car body and both bogie
+# frames in lateral, vertical, roll, pitch and yaw (DYTSI's Y, Z, PHI, CHI, PSI); wheelsets in
+# lateral, vertical, roll, pitch and yaw (Y, Z, PHI, BETA, PSI) with elastic normal contact
+# (DYTSI's wheelset Z and PHI are free and the normal force is Hertzian, [W]) = 35. A
+# wheelset's pitch is its spin perturbation, the angle it turns beyond the nominal spin
+# V / r_tab0: the longitudinal creep forces drive it, and its rate enters the longitudinal
+# creepages, as DYTSI's first-order BETA equation (I_y dBETA/dt = creep torque, [W]); the
+# primary suspension sits on the axle boxes and does not see it.
 # What differs from DYTSI and why:
-# - DYTSI's wheelset has a first-order spin perturbation BETA (I_y dBETA/dt = torque of the
-#   longitudinal creep forces). Here the wheelset spins at the constant V / r_tab0 (pitch not
-#   free): a free pitch would add a coordinate no force depends on. The longitudinal creepage
-#   then misses the small spin adjustment when the two rolling radii differ.
-# - Gravity 9.81 m/s^2 for every body ([M]); DYTSI's wheelset class uses 9.82 ([W]).
+# - Gravity 9.81 m/s^2 for every body ([M]); DYTSI's wheelset source defines g = 9.82 ([W]),
+#   0.1 % of a wheelset's weight.
+# - The gyroscopic moments of the spinning wheelset: DYTSI writes the roll moment with
+#   (I_y - I_z) Omega dPSI/dt; the engine uses I_y Omega dPSI/dt (Resal frame, NOTATION.md).
+#   The validation case dytsi.cooperrider_transient_40ms compares the two codes' transients.
 # - The normal direction: DYTSI turns the tabulated contact angle by the wheelset's roll
 #   (delta +- phi); the engine uses the tabulated angle (roll is ~1e-4 rad here).
 # - The table is interpolated by monotone cubic Hermite (PCHIP) on its 10 um grid; DYTSI uses
@@ -31,7 +35,7 @@
 # - Frames and signs: NOTATION.md (x forward, y left, z up), as DYTSI's.
 name: cooperrider
 description: >
-  The Cooperrider car as modelled by DYTSI (car body, two bogie frames, four wheelsets; 31 DOF)
+  The Cooperrider car as modelled by DYTSI (car body, two bogie frames, four wheelsets; 35 DOF)
   with DYTSI's RSGEO contact table 1o40 and its tabulated contact mechanics, the
   Shen-Hedrick-Elkins saturation at mu = 0.15, 40 m/s on tangent track for 10 s from DYTSI's
   starting values (leading wheelset 0.1 mm, third wheelset 8 mm to the left).
@@ -114,13 +118,13 @@ templates:
         mass: m_w
         inertia: [Iwx, Iwy, Iwz]
         position: [x + u2, 0, r0]
-        free: [y, z, roll, yaw]
+        free: [y, z, roll, pitch, yaw]
         spin: V / r_tab0
       - name: ws2                 # trailing wheelset
         mass: m_w
         inertia: [Iwx, Iwy, Iwz]
         position: [x - u2, 0, r0]
-        free: [y, z, roll, yaw]
+        free: [y, z, roll, pitch, yaw]
         spin: V / r_tab0
     elements:
       # primary suspension per axlebox [M]: lateral spring k1 between the wheelset at +-a and
@@ -217,10 +221,12 @@ initial:
   front.ws1.y: 0.0001
   front.ws1.z: 0
   front.ws1.roll: 0
+  front.ws1.pitch: 0
   front.ws1.yaw: 0
   front.ws2.y: 0
   front.ws2.z: 0
   front.ws2.roll: 0
+  front.ws2.pitch: 0
   front.ws2.yaw: 0
   rear.frame.y: 0
   rear.frame.z: 0
@@ -230,10 +236,12 @@ initial:
   rear.ws1.y: 0.008
   rear.ws1.z: 0
   rear.ws1.roll: 0
+  rear.ws1.pitch: 0
   rear.ws1.yaw: 0
   rear.ws2.y: 0
   rear.ws2.z: 0
   rear.ws2.roll: 0
+  rear.ws2.pitch: 0
   rear.ws2.yaw: 0
 
 simulation:
@@ -251,6 +259,13 @@ outputs:
   - {body: front.frame, quantity: displacement, direction: y}
   - {body: rear.frame, quantity: displacement, direction: y}
   - {body: carbody, quantity: displacement, direction: y}
+  - {body: front.ws1, quantity: displacement, direction: yaw}
+  - {body: front.ws2, quantity: displacement, direction: yaw}
+  - {body: rear.ws1, quantity: displacement, direction: yaw}
+  - {body: rear.ws2, quantity: displacement, direction: yaw}
+  - {body: front.frame, quantity: displacement, direction: yaw}
+  - {body: rear.frame, quantity: displacement, direction: yaw}
+  - {body: carbody, quantity: displacement, direction: yaw}
   - {element: front.contact1, channel: left.N}
   - {element: front.contact1, channel: right.N}
   - {element: rear.contact1, channel: left.N}

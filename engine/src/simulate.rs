@@ -29,14 +29,16 @@ use crate::spec::StartKind;
 /// Result of the static-equilibrium search.
 #[derive(Debug, Clone)]
 pub struct Equilibrium {
-    /// The full state (velocities zero).
+    /// The full state (velocities zero, except the steady spin perturbation rates of free
+    /// wheelset pitch coordinates).
     pub state: Vec<f64>,
     pub iterations: usize,
     /// Largest |acceleration| or internal rate left [SI].
     pub residual: f64,
 }
 
-/// Solve for the static equilibrium at t = 0 with all velocities zero.
+/// Solve for the static equilibrium at t = 0 with all velocities zero (a free wheelset
+/// pitch, the spin perturbation, takes its steady rate instead: [`steady_spin_rates`]).
 ///
 /// Unknowns are the positions and internal states; the residual is the accelerations and
 /// internal rates. Newton steps use the model's exact Jacobian; the linear systems are
@@ -130,8 +132,10 @@ fn newton(
 ) -> Result<Equilibrium, Error> {
     let n = model.ndof();
     let ns = model.nstates();
+    let spin_rates = steady_spin_rates(model, held);
     let unknown: Vec<usize> = (0..n)
         .filter(|i| !held.contains(i))
+        .map(|i| if spin_rates.contains(&i) { n + i } else { i })
         .chain(2 * n..ns)
         .collect();
     let rows: Vec<usize> = (n..2 * n)
@@ -140,8 +144,10 @@ fn newton(
         .collect();
     let nu = unknown.len();
     let mut y = start.to_vec();
-    for v in &mut y[n..2 * n] {
-        *v = 0.0;
+    for (i, v) in y[n..2 * n].iter_mut().enumerate() {
+        if !spin_rates.contains(&i) {
+            *v = 0.0;
+        }
     }
     let mut data = model.data();
     let mut f = vec![0.0; ns];
@@ -257,6 +263,28 @@ fn newton(
         iterations: it,
         residual: res,
     })
+}
+
+/// The spin perturbations of the steady state: the free pitch coordinates of spinning bodies
+/// (wheelsets) that no force depends on, only their rate (the creepages). Their angle is
+/// cyclic and stays where it starts; their rate is an unknown of the equilibrium instead, so
+/// that the wheelset turns at the speed where the longitudinal creep forces leave no torque
+/// about its axle (on a wheelset displaced sideways, the two wheels roll on different radii).
+/// Held coordinates keep their rate.
+fn steady_spin_rates(model: &Model, held: &[usize]) -> Vec<usize> {
+    let n = model.ndof();
+    let p = &model.jac_pattern;
+    let force_rows = |c: usize| (p.col_ptr[c]..p.col_ptr[c + 1]).any(|k| p.row_idx[k] >= n);
+    (0..n)
+        .filter(|&i| {
+            let d = &model.dofs[i];
+            d.coord == crate::coords::Coord::Pitch
+                && model.bodies[d.body.index()].spin != 0.0
+                && !held.contains(&i)
+                && !force_rows(i)
+                && force_rows(n + i)
+        })
+        .collect()
 }
 
 /// Options of a run, overriding the model's simulation settings.

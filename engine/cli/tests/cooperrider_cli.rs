@@ -1,5 +1,5 @@
 //! The Cooperrider car with DYTSI's RSGEO contact table (`models/cooperrider.yaml`) through the
-//! real CLI: it compiles with its 31 degrees of freedom, runs briefly from its static
+//! real CLI: it compiles with its 35 degrees of freedom (the wheelsets' spin perturbation free), runs briefly from its static
 //! equilibrium with the wheel loads of the car's weight, and a broken table is reported at its
 //! line and column with exit code 2.
 
@@ -15,7 +15,7 @@ fn check_reports_the_degrees_of_freedom() {
     let o = engine(&["check", "models/cooperrider.yaml"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let out = text(&o.stdout);
-    assert!(out.contains("31 degrees of freedom"), "{out}");
+    assert!(out.contains("35 degrees of freedom"), "{out}");
 }
 
 #[test]
@@ -34,7 +34,7 @@ fn a_short_run_starts_from_the_weight_on_the_wheels() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(summary["dof"], 31);
+    assert_eq!(summary["dof"], 35);
     let csv = std::fs::read_to_string(out.join("channels.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();

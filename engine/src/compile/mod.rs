@@ -140,7 +140,8 @@ fn compile_located(spec: &Spec) -> Result<Model, Error> {
         .map(|(b, _)| b.index())
         .collect();
     let mut warnings = plausibility::body_warnings(&bodies, &flat_bodies, &rolled);
-    let mut asm = Assembly::new(&mut g, &motion, 2 * ndof, track);
+    let spinning: Vec<bool> = bodies.iter().map(|b| b.spin != 0.0).collect();
+    let mut asm = Assembly::new(&mut g, &motion, &spinning, 2 * ndof, track);
     // gravity along −z, and the gyroscopic moments of spinning bodies (NOTATION.md):
     // M_roll += I_yy Ω ψ̇, M_yaw −= I_yy Ω φ̇; applied first, so that elements which balance
     // the other forces on a body (track-following wheel–rail contact) see them

@@ -77,6 +77,11 @@ pub struct InternalState {
 pub struct Assembly<'a> {
     pub g: &'a mut Graph,
     motion: &'a [BodyMotion],
+    /// The motion as the suspension sees it: a spinning body (a wheelset) turns inside its
+    /// bearings, so its pitch (the spin perturbation) moves no attachment point.
+    suspended: Vec<BodyMotion>,
+    /// Per body: it spins, and the suspension takes no moment about its axle.
+    bearing: Vec<bool>,
     /// Generalised force terms per body and coordinate.
     forces: Vec<[Vec<NodeId>; 6]>,
     internal: Vec<InternalState>,
@@ -97,16 +102,38 @@ fn cross_node_const(g: &mut Graph, a: [NodeId; 3], r: [f64; 3]) -> [NodeId; 3] {
 
 impl<'a> Assembly<'a> {
     /// An assembly over bodies with the given motions; internal states are numbered from
-    /// state index `first_internal_var`.
+    /// state index `first_internal_var`. `spinning[b]`: body `b` spins about its lateral
+    /// axis in bearings (a wheelset), so that its pitch coordinate is the spin perturbation:
+    /// the wheel–rail contact sees it ([`Self::coordinates`]), the suspension does not
+    /// (points, rotations and moments of [`Self::displacement`] … [`Self::apply_torque`]).
     pub fn new(
         g: &'a mut Graph,
         motion: &'a [BodyMotion],
+        spinning: &[bool],
         first_internal_var: usize,
         track: TrackNodes,
     ) -> Self {
+        let zero = g.zero();
+        let bearing: Vec<bool> = (0..motion.len())
+            .map(|b| spinning.get(b).copied().unwrap_or(false))
+            .collect();
+        let suspended = motion
+            .iter()
+            .zip(&bearing)
+            .map(|(m, &spins)| {
+                let mut m = *m;
+                if spins {
+                    m.pos[4] = zero;
+                    m.vel[4] = zero;
+                }
+                m
+            })
+            .collect();
         Self {
             g,
             motion,
+            suspended,
+            bearing,
             forces: (0..motion.len()).map(|_| Default::default()).collect(),
             internal: Vec::new(),
             first_internal_var,
@@ -167,7 +194,7 @@ impl<'a> Assembly<'a> {
         match b {
             BodyRef::Ground => self.zero3(),
             BodyRef::Body(id) => {
-                let m = self.motion[id.index()];
+                let m = self.suspended[id.index()];
                 let rot = cross_node_const(self.g, [m.pos[3], m.pos[4], m.pos[5]], r);
                 [
                     self.g.add(m.pos[0], rot[0]),
@@ -183,7 +210,7 @@ impl<'a> Assembly<'a> {
         match b {
             BodyRef::Ground => self.zero3(),
             BodyRef::Body(id) => {
-                let m = self.motion[id.index()];
+                let m = self.suspended[id.index()];
                 let rot = cross_node_const(self.g, [m.vel[3], m.vel[4], m.vel[5]], r);
                 [
                     self.g.add(m.vel[0], rot[0]),
@@ -199,7 +226,7 @@ impl<'a> Assembly<'a> {
         match b {
             BodyRef::Ground => self.zero3(),
             BodyRef::Body(id) => {
-                let m = self.motion[id.index()];
+                let m = self.suspended[id.index()];
                 [m.pos[3], m.pos[4], m.pos[5]]
             }
         }
@@ -210,7 +237,7 @@ impl<'a> Assembly<'a> {
         match b {
             BodyRef::Ground => self.zero3(),
             BodyRef::Body(id) => {
-                let m = self.motion[id.index()];
+                let m = self.suspended[id.index()];
                 [m.vel[3], m.vel[4], m.vel[5]]
             }
         }
@@ -225,19 +252,27 @@ impl<'a> Assembly<'a> {
             self.g.linear_combination(&[(r[2], f[0]), (-r[0], f[2])]),
             self.g.linear_combination(&[(r[0], f[1]), (-r[1], f[0])]),
         ];
+        let bearing = self.bearing[id.index()];
         let q = &mut self.forces[id.index()];
         for k in 0..3 {
             q[k].push(f[k]);
-            q[k + 3].push(m[k]);
+            // the moment about a spinning axle goes to the bearing, not to the spin
+            if !(bearing && k == 1) {
+                q[k + 3].push(m[k]);
+            }
         }
     }
 
-    /// Apply a moment `m` (track-frame components).
+    /// Apply a moment `m` (track-frame components); a spinning body takes none about its
+    /// axle (its bearings do).
     pub fn apply_torque(&mut self, b: BodyRef, m: [NodeId; 3]) {
         let BodyRef::Body(id) = b else { return };
+        let bearing = self.bearing[id.index()];
         let q = &mut self.forces[id.index()];
         for k in 0..3 {
-            q[k + 3].push(m[k]);
+            if !(bearing && k == 1) {
+                q[k + 3].push(m[k]);
+            }
         }
     }
 
