@@ -13,6 +13,7 @@ const MODELS: &[&str] = &[
     "models/manchester_vehicle1.yaml",
     "models/cooperrider.yaml",
     "models/examples/corail_pair.yaml",
+    "models/examples/corail_cone.yaml",
     "models/examples/wheelset.yaml",
     "models/examples/wheelset_no_creep.yaml",
     "models/examples/klingel_wheelset.yaml",
