@@ -289,3 +289,8 @@ analysis:
       the full nonlinear S1002/54E1 1:20 table (tread and flange), not a constant conicity."
     - "No yaw dampers (none documented for the 114/160 km/h Corail); the floor points for
       comfort are at an assumed 1.20 m above rail."
+    - "Bogie frames and wheelsets are held in x (the 27 DOF of Touati et al. 2018): the
+      longitudinal primary springs, 0.155 m below the frame's centre of gravity, then
+      stiffen bogie pitch, 13.7 Hz against 11.4 Hz with frames and wheelsets free in x
+      (models/examples/corail_surge.yaml); the lateral modes and the linear critical speed
+      (275 km/h) are the same in both."

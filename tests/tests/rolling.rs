@@ -14,6 +14,7 @@ const MODELS: &[&str] = &[
     "models/cooperrider.yaml",
     "models/examples/corail_pair.yaml",
     "models/examples/corail_cone.yaml",
+    "models/examples/corail_surge.yaml",
     "models/examples/wheelset.yaml",
     "models/examples/wheelset_no_creep.yaml",
     "models/examples/klingel_wheelset.yaml",
