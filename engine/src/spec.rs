@@ -467,6 +467,8 @@ pub struct Spec {
     pub track: Option<TrackSpec>,
     /// Post-processing run by `engine run` after the integration (`analysis:`).
     pub analysis: Option<Spanned<crate::analysis::AnalysisConfig>>,
+    /// How body rotations move attachment points (exact unless a comparison asks otherwise).
+    pub kinematics: crate::mechanics::Kinematics,
     pub loc: Location,
 }
 

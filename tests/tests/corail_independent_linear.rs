@@ -57,6 +57,7 @@ use engine::contact::geometry::{ContactGeometry, LEFT, RIGHT};
 use engine::contact::hertz::{HertzTable, Material};
 use engine::contact::kalker::KalkerTable;
 use engine::contact::table::{ContactTable, LateralGrid};
+use engine::mechanics::Kinematics;
 use engine::stability::{linearise, modes_of, spec_at_speed, speed_scan};
 use engine_tests::repo_path;
 use nalgebra::{Complex, DMatrix};
@@ -196,6 +197,8 @@ struct Vehicle {
     /// nominal longitudinal position of each body's centre [m] (for the attachment points)
     wheelsets: Vec<usize>,
     contact: Contact,
+    /// Add the geometric stiffness of the springs' static loads (exact rotations).
+    geometric: bool,
 }
 
 impl Vehicle {
@@ -242,6 +245,7 @@ impl Vehicle {
             names,
             wheelsets: vec![2, 3, 5, 6],
             contact,
+            geometric: false,
         }
     }
 
@@ -414,7 +418,34 @@ impl Vehicle {
                 }
             }
         }
+        if self.geometric {
+            self.add_geometric_stiffness(&mut k);
+        }
         (m, c, k)
+    }
+
+    /// The geometric stiffness of the static spring loads. Turned by the exact rotation
+    /// R = Rz(ψ) Ry(θ) Rx(φ), a point r of a body rises by −r_z φ²/2 in roll and −r_z θ²/2 in
+    /// pitch (second order; no cross term at the centred rest), so a static vertical force
+    /// F_z on the body at r adds F_z r_z to its roll and its pitch stiffness. Static loads
+    /// (fore–aft symmetry): each secondary spring carries W_c/4 (up on the car body at
+    /// r_z = h2 − h_c, down on the frame at h2 − h_f); each primary spring (W_c/2 + W_f)/4
+    /// up on the frame at r0 − h_f; the wheelsets' primary points lie on the axle (r_z = 0).
+    fn add_geometric_stiffness(&self, k: &mut DMatrix<f64>) {
+        let (w_c, w_f) = (M_C * G, M_F * G);
+        let mut add = |body: usize, kg: f64| {
+            for coord in [ROLL, PITCH] {
+                if let Some(i) = self.dof(body, coord) {
+                    k[(i, i)] += kg;
+                }
+            }
+        };
+        add(0, 4.0 * (w_c / 4.0) * (H2 - H_C));
+        for frame in [1, 4] {
+            let secondary = 2.0 * (-w_c / 4.0) * (H2 - H_F);
+            let primary = 4.0 * ((w_c / 2.0 + w_f) / 4.0) * (R0 - H_F);
+            add(frame, secondary + primary);
+        }
     }
 
     /// The first-order state matrix [[0, I], [−M⁻¹K, −M⁻¹C]] (Meirovitch, Fundamentals of
@@ -532,10 +563,20 @@ fn hand_critical_speed(veh: &Vehicle) -> Option<f64> {
     None
 }
 
-/// The engine's linearisation of corail_cone.yaml at `v` [m/s], through the library.
-fn engine_modes(v: f64) -> (Vec<String>, Vec<engine::analysis::modes::Mode>) {
-    let spec = engine::load::load_model(&repo_path("models/examples/corail_cone.yaml"))
+/// The model file as the engine reads it, with the given kinematics.
+fn engine_spec(kinematics: Kinematics) -> engine::spec::Spec {
+    let mut spec = engine::load::load_model(&repo_path("models/examples/corail_cone.yaml"))
         .unwrap_or_else(|e| panic!("{}", e.render()));
+    spec.kinematics = kinematics;
+    spec
+}
+
+/// The engine's linearisation of corail_cone.yaml at `v` [m/s], through the library.
+fn engine_modes(
+    v: f64,
+    kinematics: Kinematics,
+) -> (Vec<String>, Vec<engine::analysis::modes::Mode>) {
+    let spec = engine_spec(kinematics);
     let model = engine::compile::compile(&spec_at_speed(&spec, v))
         .unwrap_or_else(|e| panic!("{}", e.render()));
     let ideal = model.on_ideal_track();
@@ -549,112 +590,117 @@ fn engine_modes(v: f64) -> (Vec<String>, Vec<engine::analysis::modes::Mode>) {
 fn corail_cone_modes_and_critical_speed_match_an_independent_linear_model() {
     let contact = centred_contact().unwrap();
     println!("centred contact: {contact:?}");
-    let veh = Vehicle::new(contact);
     let mut failures = Vec::new();
-    for kmh in [114.0, 200.0] {
-        let v = kmh / 3.6;
-        let hand = hand_modes(&veh.state_matrix(v), veh.n());
-        let (names, eng) = engine_modes(v);
-        // the engine's coordinates in the hand model's order
-        let perm: Vec<usize> = veh
-            .names
-            .iter()
-            .map(|nm| {
-                names
-                    .iter()
-                    .position(|e| e == nm)
-                    .unwrap_or_else(|| panic!("no engine coordinate {nm} in {names:?}"))
-            })
-            .collect();
-        let eng_osc: Vec<_> = eng.iter().filter(|m| m.is_oscillatory()).collect();
-        println!(
-            "\n{kmh} km/h: hand model {} oscillatory modes, engine {} ({} modes in all)",
-            hand.len(),
-            eng_osc.len(),
-            eng.len()
-        );
-        println!(
-            "{:>3} {:>9} {:>8} {:>9} {:>8} {:>8} {:>8} {:>5}  dominant (engine)",
-            "#", "f hand", "ζ hand", "f engine", "ζ engine", "Δf [%]", "Δζ", "MAC"
-        );
-        // The two bogies give pairs of modes at (nearly) the same frequency, whose shapes are
-        // any combination within the pair: each engine mode is matched once, the unused one
-        // of the largest MAC.
-        let mut used = vec![false; eng_osc.len()];
-        for (i, h) in hand.iter().enumerate() {
-            let fh = h.frequency_hz();
-            let best = eng_osc
+    // the engine's first-order rotations against the hand model as written, and its exact
+    // rotations against the hand model with the geometric stiffness of the static loads
+    for (kinematics, geometric) in [(Kinematics::Linear, false), (Kinematics::Exact, true)] {
+        let mut veh = Vehicle::new(contact);
+        veh.geometric = geometric;
+        println!("\n==== engine {kinematics:?} kinematics; hand geometric stiffness: {geometric}");
+        for kmh in [114.0, 200.0] {
+            let v = kmh / 3.6;
+            let hand = hand_modes(&veh.state_matrix(v), veh.n());
+            let (names, eng) = engine_modes(v, kinematics);
+            // the engine's coordinates in the hand model's order
+            let perm: Vec<usize> = veh
+                .names
                 .iter()
-                .enumerate()
-                .filter(|&(j, e)| !used[j] && (e.damped_frequency_hz - fh).abs() < 0.2 * fh)
-                .map(|(j, e)| {
-                    let shape: Vec<Complex<f64>> = perm
+                .map(|nm| {
+                    names
                         .iter()
-                        .map(|&p| Complex::new(e.shape[p].re, e.shape[p].im))
-                        .collect();
-                    (j, mac(&h.shape, &shape))
+                        .position(|e| e == nm)
+                        .unwrap_or_else(|| panic!("no engine coordinate {nm} in {names:?}"))
                 })
-                .max_by(|p, q| p.1.total_cmp(&q.1));
-            let Some((j, m)) = best else {
-                failures.push(format!(
-                    "{kmh} km/h: hand mode {fh:.3} Hz has no engine mode"
-                ));
-                continue;
-            };
-            let e = eng_osc[j];
-            used[j] = true;
-            let df = (e.damped_frequency_hz - fh) / fh;
-            let dz = e.damping_ratio - h.damping_ratio();
-            let dom: Vec<String> = e.dominant(0.5).map(|p| p.name.clone()).take(3).collect();
+                .collect();
+            let eng_osc: Vec<_> = eng.iter().filter(|m| m.is_oscillatory()).collect();
             println!(
-                "{:>3} {:>9.4} {:>8.4} {:>9.4} {:>8.4} {:>8.3} {:>8.4} {:>5.2}  {}",
-                i + 1,
-                fh,
-                h.damping_ratio(),
-                e.damped_frequency_hz,
-                e.damping_ratio,
-                100.0 * df,
-                dz,
-                m,
-                dom.join(", ")
+                "\n{kmh} km/h: hand model {} oscillatory modes, engine {} ({} modes in all)",
+                hand.len(),
+                eng_osc.len(),
+                eng.len()
             );
-            if df.abs() > 0.01 || dz.abs() > 0.01 {
-                failures.push(format!(
-                    "{kmh} km/h: mode {fh:.4} Hz ζ {:.4} vs engine {:.4} Hz ζ {:.4}",
+            println!(
+                "{:>3} {:>9} {:>8} {:>9} {:>8} {:>8} {:>8} {:>5}  dominant (engine)",
+                "#", "f hand", "ζ hand", "f engine", "ζ engine", "Δf [%]", "Δζ", "MAC"
+            );
+            // The two bogies give pairs of modes at (nearly) the same frequency, whose shapes are
+            // any combination within the pair: each engine mode is matched once, the unused one
+            // of the largest MAC.
+            let mut used = vec![false; eng_osc.len()];
+            for (i, h) in hand.iter().enumerate() {
+                let fh = h.frequency_hz();
+                let best = eng_osc
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, e)| !used[j] && (e.damped_frequency_hz - fh).abs() < 0.2 * fh)
+                    .map(|(j, e)| {
+                        let shape: Vec<Complex<f64>> = perm
+                            .iter()
+                            .map(|&p| Complex::new(e.shape[p].re, e.shape[p].im))
+                            .collect();
+                        (j, mac(&h.shape, &shape))
+                    })
+                    .max_by(|p, q| p.1.total_cmp(&q.1));
+                let Some((j, m)) = best else {
+                    failures.push(format!(
+                        "{kmh} km/h: hand mode {fh:.3} Hz has no engine mode"
+                    ));
+                    continue;
+                };
+                let e = eng_osc[j];
+                used[j] = true;
+                let df = (e.damped_frequency_hz - fh) / fh;
+                let dz = e.damping_ratio - h.damping_ratio();
+                let dom: Vec<String> = e.dominant(0.5).map(|p| p.name.clone()).take(3).collect();
+                println!(
+                    "{:>3} {:>9.4} {:>8.4} {:>9.4} {:>8.4} {:>8.3} {:>8.4} {:>5.2}  {}",
+                    i + 1,
+                    fh,
                     h.damping_ratio(),
                     e.damped_frequency_hz,
-                    e.damping_ratio
-                ));
+                    e.damping_ratio,
+                    100.0 * df,
+                    dz,
+                    m,
+                    dom.join(", ")
+                );
+                if df.abs() > 0.01 || dz.abs() > 0.01 {
+                    failures.push(format!(
+                        "{kmh} km/h: mode {fh:.4} Hz ζ {:.4} vs engine {:.4} Hz ζ {:.4}",
+                        h.damping_ratio(),
+                        e.damped_frequency_hz,
+                        e.damping_ratio
+                    ));
+                }
             }
         }
-    }
-    // linear critical speeds
-    let v_hand = hand_critical_speed(&veh).expect("the hand model has a critical speed");
-    let spec = engine::load::load_model(&repo_path("models/examples/corail_cone.yaml"))
+        // linear critical speeds
+        let v_hand = hand_critical_speed(&veh).expect("the hand model has a critical speed");
+        let spec = engine_spec(kinematics);
+        let speeds: Vec<f64> = (1..=12).map(|k| 50.0 * k as f64 / 3.6).collect();
+        let sweep = speed_scan(
+            &spec,
+            &speeds,
+            &engine::analysis::modes::ScanOptions::default(),
+        )
         .unwrap_or_else(|e| panic!("{}", e.render()));
-    let speeds: Vec<f64> = (1..=12).map(|k| 50.0 * k as f64 / 3.6).collect();
-    let sweep = speed_scan(
-        &spec,
-        &speeds,
-        &engine::analysis::modes::ScanOptions::default(),
-    )
-    .unwrap_or_else(|e| panic!("{}", e.render()));
-    let crit = sweep.critical.expect("the engine finds a critical speed");
-    let v_eng = crit.point.speed;
-    println!(
-        "\nlinear critical speed: hand {:.2} km/h, engine {:.2} km/h at {:.3} Hz ({}), {:+.3} %",
-        v_hand * 3.6,
-        v_eng * 3.6,
-        crit.point.frequency_hz,
-        crit.dominant.join(", "),
-        100.0 * (v_eng - v_hand) / v_hand
-    );
-    if ((v_eng - v_hand) / v_hand).abs() > 0.01 {
-        failures.push(format!(
-            "critical speed: hand {:.2} km/h, engine {:.2} km/h",
+        let crit = sweep.critical.expect("the engine finds a critical speed");
+        let v_eng = crit.point.speed;
+        println!(
+            "\nlinear critical speed: hand {:.2} km/h, engine {:.2} km/h at {:.3} Hz ({}), {:+.3} %",
             v_hand * 3.6,
-            v_eng * 3.6
-        ));
+            v_eng * 3.6,
+            crit.point.frequency_hz,
+            crit.dominant.join(", "),
+            100.0 * (v_eng - v_hand) / v_hand
+        );
+        if ((v_eng - v_hand) / v_hand).abs() > 0.01 {
+            failures.push(format!(
+                "{kinematics:?}: critical speed: hand {:.2} km/h, engine {:.2} km/h",
+                v_hand * 3.6,
+                v_eng * 3.6
+            ));
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

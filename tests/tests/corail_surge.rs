@@ -4,10 +4,13 @@
 //! a hand calculation of the frame alone on its springs, with the car body and the wheelsets
 //! held (M, K written out below, their eigenvalues computed here):
 //!
-//! - frame in pitch θ only (x held): K = 4 k1x h² + 4 k1z c² + 2 k2x h_s², with the primary
-//!   springs' frame points h = h_f − r0 below and ±c from the frame's centre of gravity and the
-//!   secondary springs' frame points h_s = h2 − h_f above it: a point (r_x, r_z) of the frame
-//!   moves by x + θ r_z longitudinally and −θ r_x vertically (first-order rotation about y);
+//! - frame in pitch θ only (x held): K = 4 k1x h² + 4 k1z c² + 2 k2x h_s² + K_g, with the
+//!   primary springs' frame points h = h_f − r0 below and ±c from the frame's centre of gravity
+//!   and the secondary springs' frame points h_s = h2 − h_f above it: a point (r_x, r_z) of the
+//!   frame moves by x + θ r_z longitudinally and −θ r_x − r_z θ²/2 vertically (rotation about y
+//!   to second order), so the static loads add K_g = Σ F_z r_z = −(W_c/2) h_s − (W_c/2 + W_f) h
+//!   (the car body's half weight pressing down from above, the primary springs carrying it and
+//!   the frame from below);
 //! - frame in surge x and pitch θ: K = [[4 k1x + 2 k2x, −4 k1x h + 2 k2x h_s], [·, the
 //!   above]], M = diag(m_f, I_fy); the pitch mode is the eigenvector dominated by θ.
 //!
@@ -33,12 +36,16 @@ const H2: f64 = 0.8275; // secondary suspension height above rail [m]
 const K1X: f64 = 31.391e6; // primary longitudinal, per axlebox [N/m]
 const K1Z: f64 = 1.220e6; // primary vertical, per axlebox [N/m]
 const K2X: f64 = 160e3; // secondary longitudinal, per side [N/m]
+const M_C: f64 = 32000.0; // car-body mass [kg]
+/// Standard gravity (3rd CGPM 1901); the model sets no other.
+const G: f64 = 9.80665;
 
 /// The hand frame's pitch frequency [Hz]: pitch alone, or surge and pitch.
 fn hand_pitch_hz(surge: bool) -> f64 {
     let h = H_F - R0;
     let hs = H2 - H_F;
-    let k_theta = 4.0 * K1X * h * h + 4.0 * K1Z * C * C + 2.0 * K2X * hs * hs;
+    let k_g = -0.5 * M_C * G * hs - (0.5 * M_C + M_F) * G * h;
+    let k_theta = 4.0 * K1X * h * h + 4.0 * K1Z * C * C + 2.0 * K2X * hs * hs + k_g;
     if !surge {
         return (k_theta / I_FY).sqrt() / (2.0 * std::f64::consts::PI);
     }

@@ -141,7 +141,7 @@ fn compile_located(spec: &Spec) -> Result<Model, Error> {
         .collect();
     let mut warnings = plausibility::body_warnings(&bodies, &flat_bodies, &rolled);
     let spinning: Vec<bool> = bodies.iter().map(|b| b.spin != 0.0).collect();
-    let mut asm = Assembly::new(&mut g, &motion, &spinning, 2 * ndof, track);
+    let mut asm = Assembly::new(&mut g, &motion, &spinning, spec.kinematics, 2 * ndof, track);
     // gravity along −z, and the gyroscopic moments of spinning bodies (NOTATION.md):
     // M_roll += I_yy Ω ψ̇, M_yaw −= I_yy Ω φ̇; applied first, so that elements which balance
     // the other forces on a body (track-following wheel–rail contact) see them
@@ -151,12 +151,7 @@ fn compile_located(spec: &Spec) -> Result<Model, Error> {
         asm.apply_generalized(b.id, Coord::Z.index(), w);
         gravity_potential.push(asm.g.scale(b.mass * gravity, motion[b.id.index()].pos[2]));
         if b.spin != 0.0 {
-            let h = b.inertia[1][1] * b.spin;
-            let m = motion[b.id.index()];
-            let mr = asm.g.scale(h, m.vel[5]);
-            let my = asm.g.scale(-h, m.vel[3]);
-            asm.apply_generalized(b.id, Coord::Roll.index(), mr);
-            asm.apply_generalized(b.id, Coord::Yaw.index(), my);
+            asm.apply_gyroscopic(b.id, b.inertia[1][1] * b.spin);
         }
     }
     let mut emitted: Vec<Option<Emitted>> = (0..built.len()).map(|_| None).collect();

@@ -133,6 +133,7 @@ pub fn parse(src: &Arc<SourceFile>) -> Result<Spec, Error> {
         initial,
         track: top.track,
         analysis: top.analysis,
+        kinematics: crate::mechanics::Kinematics::default(),
         loc: Location::file(&src.path),
     })
 }

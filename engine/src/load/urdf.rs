@@ -414,6 +414,7 @@ pub fn parse(src: &Arc<SourceFile>, side: Option<&Arc<SourceFile>>) -> Result<Sp
             initial: Vec::new(),
             track: None,
             analysis: None,
+            kinematics: crate::mechanics::Kinematics::default(),
             loc: Location::file(&src.path),
         },
     };

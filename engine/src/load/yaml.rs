@@ -1447,6 +1447,7 @@ pub fn parse(src: &Arc<SourceFile>) -> Result<Spec, Error> {
             section.loc = cx.top_level_section(section.loc);
             section
         }),
+        kinematics: crate::mechanics::Kinematics::default(),
         loc: Location::file(&src.path),
     };
     match cx.first_error.into_inner() {

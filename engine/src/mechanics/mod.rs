@@ -13,7 +13,7 @@ pub mod track_input;
 
 use track_input::TrackNodes;
 
-use crate::expr::{Graph, NodeId};
+use crate::expr::{Graph, NodeId, UnOp};
 
 /// Index of a body in the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -56,6 +56,30 @@ pub enum BodyRef {
     Body(BodyId),
 }
 
+/// How a body's rotation moves its points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kinematics {
+    /// The rotation matrix R = Rz(ψ) Ry(θ) Rx(φ) of the body's angles (NOTATION.md): a point
+    /// at body coordinates r moves by u + (R − I) r, its velocity is u̇ + ω × R r with ω the
+    /// angular velocity of the angle rates, and a force f there acts on the angles by virtual
+    /// work, Gᵀ (R r × f), G the map from angle rates to ω. Preloaded springs away from a
+    /// body's centre of gravity then give their geometric stiffness (the m g h of a car body
+    /// on its springs).
+    #[default]
+    Exact,
+    /// First-order rotations: u + θ × r, moments r × f about fixed arms. The linearisation
+    /// of [`Kinematics::Exact`] without the second-order (geometric) terms; for comparison.
+    Linear,
+}
+
+/// A body's rotation matrix R (track frame from body frame) and the map G from its angle
+/// rates (φ̇, θ̇, ψ̇) to its angular velocity in the track frame, as graph nodes.
+#[derive(Debug, Clone, Copy)]
+struct Orientation {
+    r: [[NodeId; 3]; 3],
+    g: [[NodeId; 3]; 3],
+}
+
 /// The motion of one body's six coordinates as graph nodes.
 #[derive(Debug, Clone, Copy)]
 pub struct BodyMotion {
@@ -82,12 +106,25 @@ pub struct Assembly<'a> {
     suspended: Vec<BodyMotion>,
     /// Per body: it spins, and the suspension takes no moment about its axle.
     bearing: Vec<bool>,
+    kinematics: Kinematics,
+    /// Per body, built when a point of it is first used ([`Kinematics::Exact`]).
+    orientation: Vec<Option<Orientation>>,
     /// Generalised force terms per body and coordinate.
     forces: Vec<[Vec<NodeId>; 6]>,
     internal: Vec<InternalState>,
     first_internal_var: usize,
     current: ElementId,
     track: TrackNodes,
+}
+
+/// `a × b` for graph vectors.
+fn cross_nodes(g: &mut Graph, a: [NodeId; 3], b: [NodeId; 3]) -> [NodeId; 3] {
+    let mut c = |i: usize, j: usize| {
+        let x = g.mul(a[i], b[j]);
+        let y = g.mul(a[j], b[i]);
+        g.sub(x, y)
+    };
+    [c(1, 2), c(2, 0), c(0, 1)]
 }
 
 /// `θ × r` for graph `θ` and constant `r`.
@@ -110,6 +147,7 @@ impl<'a> Assembly<'a> {
         g: &'a mut Graph,
         motion: &'a [BodyMotion],
         spinning: &[bool],
+        kinematics: Kinematics,
         first_internal_var: usize,
         track: TrackNodes,
     ) -> Self {
@@ -134,6 +172,8 @@ impl<'a> Assembly<'a> {
             motion,
             suspended,
             bearing,
+            kinematics,
+            orientation: vec![None; motion.len()],
             forces: (0..motion.len()).map(|_| Default::default()).collect(),
             internal: Vec::new(),
             first_internal_var,
@@ -195,7 +235,16 @@ impl<'a> Assembly<'a> {
             BodyRef::Ground => self.zero3(),
             BodyRef::Body(id) => {
                 let m = self.suspended[id.index()];
-                let rot = cross_node_const(self.g, [m.pos[3], m.pos[4], m.pos[5]], r);
+                let rot = if self.kinematics == Kinematics::Exact {
+                    // (R − I) r
+                    let rho = self.rotated(id, r);
+                    std::array::from_fn(|k| {
+                        let c = self.g.constant(-r[k]);
+                        self.g.add(rho[k], c)
+                    })
+                } else {
+                    cross_node_const(self.g, [m.pos[3], m.pos[4], m.pos[5]], r)
+                };
                 [
                     self.g.add(m.pos[0], rot[0]),
                     self.g.add(m.pos[1], rot[1]),
@@ -211,7 +260,14 @@ impl<'a> Assembly<'a> {
             BodyRef::Ground => self.zero3(),
             BodyRef::Body(id) => {
                 let m = self.suspended[id.index()];
-                let rot = cross_node_const(self.g, [m.vel[3], m.vel[4], m.vel[5]], r);
+                let rot = if self.kinematics == Kinematics::Exact {
+                    // ω × R r
+                    let rho = self.rotated(id, r);
+                    let w = self.omega(id);
+                    cross_nodes(self.g, w, rho)
+                } else {
+                    cross_node_const(self.g, [m.vel[3], m.vel[4], m.vel[5]], r)
+                };
                 [
                     self.g.add(m.vel[0], rot[0]),
                     self.g.add(m.vel[1], rot[1]),
@@ -243,15 +299,112 @@ impl<'a> Assembly<'a> {
         }
     }
 
+    /// The body's rotation matrix and angle-rate map (as the suspension sees the body).
+    fn orientation_of(&mut self, id: BodyId) -> Orientation {
+        if let Some(o) = self.orientation[id.index()] {
+            return o;
+        }
+        let m = self.suspended[id.index()];
+        let g = &mut *self.g;
+        let (sf, cf) = (g.unary(UnOp::Sin, m.pos[3]), g.unary(UnOp::Cos, m.pos[3]));
+        let (st, ct) = (g.unary(UnOp::Sin, m.pos[4]), g.unary(UnOp::Cos, m.pos[4]));
+        let (sp, cp) = (g.unary(UnOp::Sin, m.pos[5]), g.unary(UnOp::Cos, m.pos[5]));
+        let mut mul = |a: NodeId, b: NodeId| g.mul(a, b);
+        // R = Rz(ψ) Ry(θ) Rx(φ)
+        let (cpct, spct) = (mul(cp, ct), mul(sp, ct));
+        let (cpst, spst) = (mul(cp, st), mul(sp, st));
+        let (ctsf, ctcf) = (mul(ct, sf), mul(ct, cf));
+        let (cpst_sf, spcf) = (mul(cpst, sf), mul(sp, cf));
+        let (cpst_cf, spsf) = (mul(cpst, cf), mul(sp, sf));
+        let (spst_sf, cpcf) = (mul(spst, sf), mul(cp, cf));
+        let (spst_cf, cpsf) = (mul(spst, cf), mul(cp, sf));
+        let r = [
+            [cpct, g.sub(cpst_sf, spcf), g.add(cpst_cf, spsf)],
+            [spct, g.add(spst_sf, cpcf), g.sub(spst_cf, cpsf)],
+            [g.neg(st), ctsf, ctcf],
+        ];
+        // ω = φ̇ Rz Ry x̂ + θ̇ Rz ŷ + ψ̇ ẑ: columns (cψ cθ, sψ cθ, −sθ), (−sψ, cψ, 0), (0, 0, 1)
+        let (zero, one) = (g.zero(), g.one());
+        let gm = [
+            [cpct, g.neg(sp), zero],
+            [spct, cp, zero],
+            [g.neg(st), zero, one],
+        ];
+        let o = Orientation { r, g: gm };
+        self.orientation[id.index()] = Some(o);
+        o
+    }
+
+    /// R r for constant body coordinates r.
+    fn rotated(&mut self, id: BodyId, r: [f64; 3]) -> [NodeId; 3] {
+        let o = self.orientation_of(id);
+        std::array::from_fn(|i| {
+            let terms: Vec<(f64, NodeId)> = (0..3).map(|j| (r[j], o.r[i][j])).collect();
+            self.g.linear_combination(&terms)
+        })
+    }
+
+    /// The angular velocity in the track frame, G (φ̇, θ̇, ψ̇).
+    fn omega(&mut self, id: BodyId) -> [NodeId; 3] {
+        let o = self.orientation_of(id);
+        let v = self.suspended[id.index()].vel;
+        std::array::from_fn(|i| {
+            let t: Vec<NodeId> = (0..3).map(|j| self.g.mul(o.g[i][j], v[3 + j])).collect();
+            self.g.sum(&t)
+        })
+    }
+
+    /// A moment about the centre of gravity (track frame) as generalised forces on the
+    /// angles: Gᵀ m.
+    fn on_angles(&mut self, id: BodyId, m: [NodeId; 3]) -> [NodeId; 3] {
+        let o = self.orientation_of(id);
+        std::array::from_fn(|j| {
+            let t: Vec<NodeId> = (0..3).map(|i| self.g.mul(o.g[i][j], m[i])).collect();
+            self.g.sum(&t)
+        })
+    }
+
+    /// The gyroscopic moment of a body spinning at Ω about its own lateral axis with
+    /// angular momentum h = I_yy Ω: −h ω × (R ŷ), applied to its angles (NOTATION.md). With
+    /// [`Kinematics::Linear`], M_roll = h ψ̇ and M_yaw = −h φ̇.
+    pub fn apply_gyroscopic(&mut self, id: BodyId, h: f64) {
+        let v = self.suspended[id.index()].vel;
+        let q = if self.kinematics == Kinematics::Exact {
+            let o = self.orientation_of(id);
+            let axle = [o.r[0][1], o.r[1][1], o.r[2][1]];
+            let w = self.omega(id);
+            let c = cross_nodes(self.g, w, axle);
+            let m = [
+                self.g.scale(-h, c[0]),
+                self.g.scale(-h, c[1]),
+                self.g.scale(-h, c[2]),
+            ];
+            self.on_angles(id, m)
+        } else {
+            let zero = self.g.zero();
+            [self.g.scale(h, v[5]), zero, self.g.scale(-h, v[3])]
+        };
+        // the spin's own axis takes nothing (the moment is normal to it; its bearings)
+        self.forces[id.index()][3].push(q[0]);
+        self.forces[id.index()][5].push(q[2]);
+    }
+
     /// Apply force `f` (track-frame components) at body coordinates `r`.
     pub fn apply_force(&mut self, b: BodyRef, r: [f64; 3], f: [NodeId; 3]) {
         let BodyRef::Body(id) = b else { return };
-        // moment r × f
-        let m = [
-            self.g.linear_combination(&[(r[1], f[2]), (-r[2], f[1])]),
-            self.g.linear_combination(&[(r[2], f[0]), (-r[0], f[2])]),
-            self.g.linear_combination(&[(r[0], f[1]), (-r[1], f[0])]),
-        ];
+        let m = if self.kinematics == Kinematics::Exact {
+            // the moment R r × f about the centre of gravity, on the angles by virtual work
+            let rho = self.rotated(id, r);
+            let moment = cross_nodes(self.g, rho, f);
+            self.on_angles(id, moment)
+        } else {
+            // moment r × f
+            [
+                self.g.linear_combination(&[(r[1], f[2]), (-r[2], f[1])]),
+                self.g.linear_combination(&[(r[2], f[0]), (-r[0], f[2])]),
+                self.g.linear_combination(&[(r[0], f[1]), (-r[1], f[0])]),
+            ]
+        };
         let bearing = self.bearing[id.index()];
         let q = &mut self.forces[id.index()];
         for k in 0..3 {

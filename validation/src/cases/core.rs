@@ -11,7 +11,13 @@
 //! - `core.vertical_car.modes`: `models/examples/vertical_car.yaml` without damping; the
 //!   eigenvalues of the engine's symbolic Jacobian at the static equilibrium against the
 //!   hand calculation, which MBV1's fore–aft symmetry splits into bounce (car body with both
-//!   frames in phase), pitch (car body with the frames in anti-phase) and frame pitch.
+//!   frames in phase), pitch (car body with the frames in anti-phase) and frame pitch. The
+//!   pitch stiffnesses include the geometric stiffness of the springs' static loads: a body
+//!   turned by θ lowers a point r_z above its centre of gravity by r_z θ²/2 (exact rotation,
+//!   R = Ry(θ)), so the static forces F_z on it at such points add Σ F_z r_z to its pitch
+//!   stiffness (the m g h of a body carried by springs below its centre of gravity: car body
+//!   −W_c (h_c − h_s); frame −(W_c/2)(h_s − h_f) − (W_c/2 + W_f)(h_f − r0) per bogie, with the
+//!   secondary loads pressing down on it from above and the primary carrying it from below).
 //! - `core.quarter_car.energy`: undamped, without gravity, over 100 periods of the body
 //!   mode: the energy reported by the elements stays constant to 1e-6 (relative).
 //!
@@ -44,6 +50,12 @@ const K_SECONDARY: f64 = 430e3;
 const C_SECONDARY: f64 = 20e3;
 const A_BOGIE: f64 = 9.5;
 const C_WHEELBASE: f64 = 1.28;
+// heights above rail [m]: car-body and frame centres of gravity, secondary suspension, wheel
+// centre (vertical_car.yaml)
+const H_CARBODY: f64 = 1.80;
+const H_SECONDARY: f64 = 0.8275;
+const H_FRAME: f64 = 0.60;
+const R0: f64 = 0.46;
 
 // The quarter car: a quarter of the car body on one secondary spring, half a frame on the two
 // axleboxes of one side (quarter_car.yaml).
@@ -265,14 +277,18 @@ fn vertical_car_modes() -> Result<Outcome, Error> {
     // hand calculation (module header): per bogie 2 k_s over the car body, 4 k_p under the frame
     let (ks4, kp8) = (4.0 * K_SECONDARY, 8.0 * K_PRIMARY);
     let bounce = two_dof(M_CARBODY, 2.0 * M_FRAME, ks4, -ks4, ks4 + kp8);
+    // geometric stiffness of the static loads (module header); the model's gravity
+    let (w_c, w_f) = (M_CARBODY * m.gravity, M_FRAME * m.gravity);
+    let kg_carbody = -w_c * (H_CARBODY - H_SECONDARY);
+    let kg_frame = -0.5 * w_c * (H_SECONDARY - H_FRAME) - (0.5 * w_c + w_f) * (H_FRAME - R0);
     let pitch = two_dof(
         I_CARBODY,
         2.0 * M_FRAME,
-        ks4 * A_BOGIE * A_BOGIE,
+        ks4 * A_BOGIE * A_BOGIE + kg_carbody,
         ks4 * A_BOGIE,
         ks4 + kp8,
     );
-    let frame_pitch = (4.0 * K_PRIMARY * C_WHEELBASE * C_WHEELBASE / I_FRAME).sqrt();
+    let frame_pitch = ((4.0 * K_PRIMARY * C_WHEELBASE * C_WHEELBASE + kg_frame) / I_FRAME).sqrt();
     let mut hand = [
         (bounce[0], "car-body bounce"),
         (bounce[1], "bogie bounce, in phase"),
