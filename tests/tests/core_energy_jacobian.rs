@@ -89,9 +89,12 @@ fn check_jacobian(m: &engine::model::Model, label: &str) {
                     // 2e-6, 2e-8 at h = 1e-6 … 1e-9 (0.5 at 1e-5): the exact Jacobian is right.
                     // Where instead rounding limits h (a large acceleration with a small
                     // derivative, ∂(d/dt rear.ws1.z)/∂(d/dt rear.ws1.z) = −15.57: 5e-6 at
-                    // h = 1e-6, 1.2e-8 at 1e-5), a longer step does. The best of these
-                    // references is taken; a wrong entry disagrees with all of them.
-                    for div in [0.1, 10.0, 100.0, 1000.0] {
+                    // h = 1e-6, 1.2e-8 at 1e-5), a longer step does; with an acceleration of
+                    // 2.8e5 m/s² (a random state deep in the contact),
+                    // ∂(d/dt rear.ws1.z)/∂ rear.frame.roll = −1.502 is met to 1.2e-6, 1.8e-8 and
+                    // 1.5e-7 at h = 1e-5, 1e-4 and 1e-3. The best of these references is taken;
+                    // a wrong entry disagrees with all of them.
+                    for div in [0.01, 0.1, 10.0, 100.0, 1000.0] {
                         let hs = h / div;
                         let mut yp = y.clone();
                         let mut ym = y.clone();

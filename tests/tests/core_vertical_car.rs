@@ -6,7 +6,11 @@
 //! splits exactly into (i) bounce — car body z with both frames in phase: masses (M, 2 m_b),
 //! stiffness [[4 k_s, −4 k_s], [−4 k_s, 4 k_s + 8 k_p]]; (ii) pitch — car body θ with the
 //! frames in anti-phase ζ: masses (I, 2 m_b), stiffness [[4 k_s a², 4 k_s a],
-//! [4 k_s a, 4 k_s + 8 k_p]]; (iii) frame pitch: ω² = 4 k_p c² / I_b, twice.
+//! [4 k_s a, 4 k_s + 8 k_p]]; (iii) frame pitch: ω² = 4 k_p c² / I_b, twice. The pitch
+//! stiffnesses carry the geometric stiffness of the springs' static loads (exact rotations,
+//! NOTATION.md): Σ F_z r_z over the forces on a body at heights r_z from its centre of
+//! gravity, −W (h_c − h_s) for the car body, −(W/2)(h_s − h_b) − (W/2 + W_b)(h_b − r0) per
+//! frame.
 
 use engine::simulate::{sample, static_equilibrium};
 use engine_tests::{compile_with, repo_path};
@@ -20,6 +24,11 @@ const KS: f64 = 430e3;
 const KP: f64 = 1.22e6;
 const A: f64 = 9.5;
 const C: f64 = 1.28;
+// heights above rail [m]: car body, secondary suspension, frame, wheel centre
+const H_C: f64 = 1.80;
+const H_S: f64 = 0.8275;
+const H_B: f64 = 0.60;
+const R0: f64 = 0.46;
 
 fn path() -> std::path::PathBuf {
     repo_path("models/examples/vertical_car.yaml")
@@ -76,14 +85,17 @@ fn vertical_car_bounce_and_pitch_frequencies_match_hand_calculation() {
     engine_w.sort_by(f64::total_cmp);
 
     let bounce = two_dof(M, 2.0 * MB, 4.0 * KS, -4.0 * KS, 4.0 * KS + 8.0 * KP);
+    let (w, wb) = (M * m.gravity, MB * m.gravity);
+    let kg_carbody = -w * (H_C - H_S);
+    let kg_frame = -0.5 * w * (H_S - H_B) - (0.5 * w + wb) * (H_B - R0);
     let pitch = two_dof(
         I,
         2.0 * MB,
-        4.0 * KS * A * A,
+        4.0 * KS * A * A + kg_carbody,
         4.0 * KS * A,
         4.0 * KS + 8.0 * KP,
     );
-    let frame_pitch = (4.0 * KP * C * C / IB).sqrt();
+    let frame_pitch = ((4.0 * KP * C * C + kg_frame) / IB).sqrt();
     let mut hand = vec![
         bounce[0],
         bounce[1],

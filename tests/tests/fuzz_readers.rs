@@ -1124,7 +1124,7 @@ fn seeds_are_accepted() {
     for r in all_readers() {
         for s in &r.seeds {
             let seed = tree().root.join(s);
-            let path = fuzz_path(r.name, &seed);
+            let path = fuzz_path(&format!("{}_seed", r.name), &seed);
             std::fs::copy(&seed, &path).unwrap();
             let out = (r.read)(&path);
             if let Err(e) = out {

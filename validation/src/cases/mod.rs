@@ -11,7 +11,8 @@
 //! | [`safety`] | `safety.*` | Nadal's limit |
 //! | [`wheelset`] | `wheelset.*` | wheelset dynamics (to come) |
 //! | [`stability`] | `stability.*` | Klingel's kinematic wavelength, critical speed of a suspended wheelset |
-//! | [`dytsi`] | `dytsi.*` | DYTSI's RSGEO contact table (the Cooperrider model's) against physics |
+//! | [`dytsi`] | `dytsi.*` | DYTSI's RSGEO contact table and the Cooperrider transient against DYTSI's output |
+//! | [`kinematics`] | `kinematics.*` | exact rotations: pendulums, sway with m g h, large swings, the gyroscopic couple |
 //!
 //! A new family is a module with a `cases()` function, added to [`all_cases`].
 
@@ -20,6 +21,7 @@ pub mod contact_mechanics;
 pub mod core;
 pub mod dytsi;
 pub mod en15302;
+pub mod kinematics;
 pub mod safety;
 pub mod stability;
 pub mod touati2018;
@@ -39,6 +41,7 @@ pub fn all_cases() -> Vec<Case> {
     v.extend(stability::cases());
     v.extend(track::cases());
     v.extend(core::cases());
+    v.extend(kinematics::cases());
     v.extend(safety::cases());
     v.extend(dytsi::cases());
     v
