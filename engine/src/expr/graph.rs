@@ -641,14 +641,72 @@ impl Graph {
     }
 }
 
+/// Sine and cosine of the small angles bodies turn through (milliradians on a rail vehicle),
+/// by their Taylor series where it is exact to rounding: a few multiply-adds instead of the
+/// general library routine, which the exact rotations call for every angle of every body at
+/// every evaluation. Beyond |x| = 1/16 the library routine.
+mod small_angle {
+    /// |x| below which the series is used: the first term left out, x¹⁵/15! for sine and
+    /// x¹⁴/14! for cosine, is below 1e-28 there, far under half an ulp of the result.
+    const LIMIT: f64 = 0.0625;
+
+    pub(super) fn sin(x: f64) -> f64 {
+        if x.abs() >= LIMIT {
+            return x.sin();
+        }
+        let x2 = x * x;
+        // x (1 − x²/3! (1 − x²/(4·5) (1 − x²/(6·7) (1 − x²/(8·9) (1 − x²/(10·11)
+        // (1 − x²/(12·13)))))))
+        let p = 1.0 - x2 * (1.0 / 156.0);
+        let p = 1.0 - x2 * (1.0 / 110.0) * p;
+        let p = 1.0 - x2 * (1.0 / 72.0) * p;
+        let p = 1.0 - x2 * (1.0 / 42.0) * p;
+        let p = 1.0 - x2 * (1.0 / 20.0) * p;
+        let p = 1.0 - x2 * (1.0 / 6.0) * p;
+        x * p
+    }
+
+    pub(super) fn cos(x: f64) -> f64 {
+        if x.abs() >= LIMIT {
+            return x.cos();
+        }
+        let x2 = x * x;
+        let p = 1.0 - x2 * (1.0 / 132.0);
+        let p = 1.0 - x2 * (1.0 / 90.0) * p;
+        let p = 1.0 - x2 * (1.0 / 56.0) * p;
+        let p = 1.0 - x2 * (1.0 / 30.0) * p;
+        let p = 1.0 - x2 * (1.0 / 12.0) * p;
+        1.0 - x2 * (1.0 / 2.0) * p
+    }
+
+    #[cfg(test)]
+    mod tests {
+        /// Within one unit in the last place of the library's values over the whole range
+        /// of the series, and exact at zero.
+        #[test]
+        fn series_match_the_library_to_an_ulp() {
+            let ulp = |v: f64| f64::EPSILON * v.abs().max(f64::MIN_POSITIVE);
+            for k in -20_000..=20_000 {
+                let x = f64::from(k) * super::LIMIT / 20_000.0 * 0.999_999;
+                for (a, b) in [(super::sin(x), x.sin()), (super::cos(x), x.cos())] {
+                    assert!((a - b).abs() <= ulp(b), "{x}: {a} against {b}");
+                }
+            }
+            assert_eq!(super::sin(0.0), 0.0);
+            assert_eq!(super::cos(0.0), 1.0);
+            assert_eq!(super::sin(1e-300), 1e-300);
+        }
+    }
+}
+
 pub(crate) fn eval_unary(op: UnOp, x: f64) -> f64 {
     match op {
         UnOp::Neg => -x,
         UnOp::Sqrt => x.sqrt(),
         UnOp::Exp => x.exp(),
         UnOp::Ln => x.ln(),
-        UnOp::Sin => x.sin(),
-        UnOp::Cos => x.cos(),
+        UnOp::Sin => small_angle::sin(x),
+        UnOp::Cos => small_angle::cos(x),
         UnOp::Tan => x.tan(),
         UnOp::Asin => x.asin(),
         UnOp::Acos => x.acos(),

@@ -109,6 +109,9 @@ pub struct Assembly<'a> {
     kinematics: Kinematics,
     /// Per body, built when a point of it is first used ([`Kinematics::Exact`]).
     orientation: Vec<Option<Orientation>>,
+    /// Per body, moments about its centre of gravity in the track frame
+    /// ([`Kinematics::Exact`]): summed, then mapped onto the angles once, Gᵀ Σ m.
+    moments: Vec<[Vec<NodeId>; 3]>,
     /// Generalised force terms per body and coordinate.
     forces: Vec<[Vec<NodeId>; 6]>,
     internal: Vec<InternalState>,
@@ -174,6 +177,7 @@ impl<'a> Assembly<'a> {
             bearing,
             kinematics,
             orientation: vec![None; motion.len()],
+            moments: (0..motion.len()).map(|_| Default::default()).collect(),
             forces: (0..motion.len()).map(|_| Default::default()).collect(),
             internal: Vec::new(),
             first_internal_var,
@@ -392,12 +396,21 @@ impl<'a> Assembly<'a> {
     /// Apply force `f` (track-frame components) at body coordinates `r`.
     pub fn apply_force(&mut self, b: BodyRef, r: [f64; 3], f: [NodeId; 3]) {
         let BodyRef::Body(id) = b else { return };
-        let m = if self.kinematics == Kinematics::Exact {
-            // the moment R r × f about the centre of gravity, on the angles by virtual work
+        if self.kinematics == Kinematics::Exact {
+            // the moment R r × f about the centre of gravity; on the angles by virtual work,
+            // Gᵀ of the body's summed moments ([`Self::finish`])
             let rho = self.rotated(id, r);
             let moment = cross_nodes(self.g, rho, f);
-            self.on_angles(id, moment)
-        } else {
+            let q = &mut self.forces[id.index()];
+            for k in 0..3 {
+                q[k].push(f[k]);
+            }
+            for (k, mk) in moment.into_iter().enumerate() {
+                self.moments[id.index()][k].push(mk);
+            }
+            return;
+        }
+        let m = {
             // moment r × f
             [
                 self.g.linear_combination(&[(r[1], f[2]), (-r[2], f[1])]),
@@ -452,7 +465,22 @@ impl<'a> Assembly<'a> {
     }
 
     /// Finish: the summed generalised force per body and coordinate, and the internal states.
-    pub fn finish(self) -> (Vec<[NodeId; 6]>, Vec<InternalState>) {
+    pub fn finish(mut self) -> (Vec<[NodeId; 6]>, Vec<InternalState>) {
+        for b in 0..self.motion.len() {
+            if self.moments[b].iter().all(Vec::is_empty) {
+                continue;
+            }
+            let id = BodyId(u32::try_from(b).expect("body count fits u32"));
+            let per = std::mem::take(&mut self.moments[b]);
+            let m: [NodeId; 3] = std::array::from_fn(|k| self.g.sum(&per[k]));
+            let q = self.on_angles(id, m);
+            for (k, qk) in q.into_iter().enumerate() {
+                // the moment about a spinning axle goes to the bearing, not to the spin
+                if !(self.bearing[b] && k == 1) {
+                    self.forces[b][k + 3].push(qk);
+                }
+            }
+        }
         let g = self.g;
         let q = self
             .forces
