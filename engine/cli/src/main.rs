@@ -14,6 +14,7 @@ mod compare;
 mod contact;
 mod convert;
 mod model_cmds;
+mod schema;
 mod stability;
 mod track;
 mod validate;
@@ -57,6 +58,8 @@ enum Command {
     /// Run the validation cases against the literature and print value, reference, tolerance,
     /// pass/fail and source per check (exit code 1 if any check fails).
     Validate(validate::ValidateArgs),
+    /// Print the JSON Schema of the YAML model file (for editors and validators)
+    Schema(schema::SchemaArgs),
 }
 
 fn main() -> ExitCode {
@@ -72,6 +75,7 @@ fn main() -> ExitCode {
         Command::Compare(a) => compare::run(&a),
         Command::Stability(a) => stability::run(&a),
         Command::Convert(a) => convert::run(&a),
+        Command::Schema(a) => schema::run(&a),
         Command::Validate(a) => match validate::run(&a) {
             Ok(true) => Ok(()),
             // failed checks are a result, not an error: reported in the table, exit code 1

@@ -37,7 +37,7 @@ use safety::{AxleForces, AxleSafety, SafetySettings};
 use signal::{Band, butterworth};
 
 /// One PSD figure: its title and the channels it overlays.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PsdPlotConfig {
     pub title: String,
@@ -49,7 +49,7 @@ pub struct PsdPlotConfig {
 
 /// A floor point for ride comfort: the channels of its accelerations [m/s²] along x
 /// (longitudinal), y (lateral), z (vertical). Missing axes count as zero in N_MV.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ComfortPoint {
     pub name: String,
@@ -62,7 +62,7 @@ pub struct ComfortPoint {
 }
 
 /// The force channels [N] of one axle: lateral Y and vertical Q at the left and right wheel.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AxleChannels {
     pub name: String,
@@ -76,7 +76,7 @@ pub struct AxleChannels {
 }
 
 /// Running-safety evaluation: the axles and the processing settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SafetyConfig {
     pub axles: Vec<AxleChannels>,
@@ -92,7 +92,7 @@ pub struct SafetyConfig {
 
 /// Published peak frequencies to compare a channel's strongest PSD peak with (the model file
 /// holds the numbers and their source; the engine only compares).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PeakReference {
     /// What the row is called in the report ("wheelset lateral").
@@ -107,7 +107,7 @@ pub struct PeakReference {
 }
 
 /// A time-history figure: its title and the channels it overlays.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TimePlotConfig {
     pub title: String,
@@ -119,7 +119,7 @@ pub struct TimePlotConfig {
 
 /// What to analyse and how. Every field has a default, so `{}` is a valid configuration
 /// (PSDs of all channels, one plot each).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct AnalysisConfig {
     /// Channels whose PSD and peaks are computed (names without the unit); empty = all.

@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 use crate::diag::Error;
 
 /// The taper applied to each segment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Window {
     /// Periodic Hann window w[n] = 0.5 (1 − cos(2π n / N)), the usual choice for Welch.
@@ -54,7 +54,7 @@ impl Window {
 }
 
 /// What is removed from each segment before windowing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Detrend {
     None,
@@ -67,7 +67,7 @@ pub enum Detrend {
 
 /// Welch settings. The defaults: Hann window, 10 s segments (Δf = 0.1 Hz), 50 % overlap,
 /// linear detrending of each segment.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct WelchConfig {
     /// Segment length [s]; shortened to the signal length if the signal is shorter.

@@ -43,7 +43,7 @@ pub fn prudhomme_limit(axle_load: f64, alpha: f64) -> f64 {
 }
 
 /// Settings of the EN 14363 / UIC 518 processing.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct SafetySettings {
     /// Low-pass cut-off applied to the forces [Hz] (`docs/sources.md` \[EN 14363\]: 20 Hz).

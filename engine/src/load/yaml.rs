@@ -10,6 +10,7 @@ use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
 
+use schemars::JsonSchema;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde_saphyr::Spanned as YSpanned;
@@ -22,6 +23,9 @@ use crate::spec::{
     TemplateSpec, TrackSourceSpec, TrackSpec, Vec3Src, WheelRailSpec,
 };
 use crate::yaml_error::yaml_error;
+
+mod schema;
+pub use schema::{schema, schema_text};
 
 // ---------------------------------------------------------------- raw schema
 
@@ -120,54 +124,101 @@ impl<V> Default for Ordered<V> {
     }
 }
 
-#[derive(Debug, Deserialize)]
+/// A model file: bodies, force elements, templates, outputs, simulation settings, track and analysis.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Model")]
 #[serde(deny_unknown_fields)]
 struct RawModel {
+    /// Name of the model (reports, `engine check`).
+    #[schemars(with = "String")]
     name: YSpanned<String>,
+    /// Free text describing the model.
     #[serde(default)]
     description: Option<String>,
+    /// Named values in file order: each a number or an expression of the parameters above it.
     #[serde(default)]
+    #[schemars(with = "Ordered<RawExpr>")]
     parameters: Ordered<SExpr>,
+    /// Gravitational acceleration along −z of the track frame [m/s²] (default 9.80665).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     gravity: Option<SExpr>,
+    /// Running speed V along the track [m/s] (default 0); expressions may use it as `speed`.
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     speed: Option<SExpr>,
+    /// The rigid bodies of the model.
     #[serde(default)]
+    #[schemars(with = "Vec<RawBody>")]
     bodies: Vec<YSpanned<RawBody>>,
+    /// The force elements between bodies (or between a body and `ground`).
     #[serde(default)]
+    #[schemars(with = "Vec<RawElement>")]
     elements: Vec<YSpanned<RawElement>>,
+    /// Reusable groups of bodies and elements by name, placed by `instances`.
     #[serde(default)]
+    #[schemars(with = "Ordered<RawTemplate>")]
     templates: Ordered<YSpanned<RawTemplate>>,
+    /// Placements of templates: bodies are named `<instance>.<body>`.
     #[serde(default)]
+    #[schemars(with = "Vec<RawInstance>")]
     instances: Vec<YSpanned<RawInstance>>,
+    /// Channels written to the results; without it, every degree of freedom.
     #[serde(default)]
+    #[schemars(with = "Vec<RawOutput>")]
     outputs: Vec<YSpanned<RawOutput>>,
+    /// Duration, output rate, integrator, tolerances and start.
     #[serde(default)]
+    #[schemars(with = "Option<RawSimulation>")]
     simulation: Option<YSpanned<RawSimulation>>,
+    /// Offsets of free coordinates at t = 0, by `<body>.<coordinate>` [m or rad].
     #[serde(default)]
+    #[schemars(with = "schema::Initial")]
     initial: Ordered<SExpr>,
+    /// Velocities of free coordinates at t = 0, by `<body>.<coordinate>` [m/s or rad/s].
     #[serde(default)]
+    #[schemars(with = "schema::Initial")]
     initial_velocity: Ordered<SExpr>,
+    /// The track the vehicle runs on: a record file or a synthetic spectrum.
     #[serde(default)]
+    #[schemars(with = "Option<RawTrack>")]
     track: Option<YSpanned<RawTrack>>,
+    /// Post-processing run after the integration: PSDs, comfort, safety, plots, references.
     #[serde(default)]
+    #[schemars(with = "Option<crate::analysis::AnalysisConfig>")]
     analysis: Option<YSpanned<crate::analysis::AnalysisConfig>>,
 }
 
-#[derive(Debug, Deserialize)]
+/// A rigid body with six coordinates relative to its nominal position in the track frame.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Body")]
 #[serde(deny_unknown_fields)]
 struct RawBody {
+    /// Name of the body, unique in its scope; `ground` is the track frame.
+    #[schemars(with = "String")]
     name: YSpanned<String>,
+    /// Mass [kg].
+    #[schemars(with = "RawExpr")]
     mass: SExpr,
+    /// Inertia about the centre of gravity in body axes [kg m²]: `[Ixx, Iyy, Izz]` or `{xx, yy, zz, xy, xz, yz}`; needed when a rotation is free or prescribed.
     #[serde(default)]
+    #[schemars(with = "Option<RawInertia>")]
     inertia: Option<YSpanned<RawInertia>>,
+    /// Nominal position of the centre of gravity in the track frame [m] (default [0, 0, 0]).
     #[serde(default)]
+    #[schemars(with = "Option<schema::Vec3>")]
     position: Option<SVec3>,
+    /// Coordinates that are degrees of freedom (x, y, z, roll, pitch, yaw); the others are fixed or prescribed.
     #[serde(default)]
+    #[schemars(with = "Vec<schema::CoordName>")]
     free: Vec<YSpanned<String>>,
+    /// Coordinates prescribed by an expression of time `t` [m or rad], or `track` (follow the track).
     #[serde(default)]
+    #[schemars(with = "schema::Prescribed")]
     prescribed: Ordered<SExpr>,
+    /// Nominal spin about the lateral axis [rad/s]: `rolling` (the default for a wheelset of a `wheel_rail` element: V over the rolling radius of the centred contact) or an expression.
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     spin: Option<SExpr>,
 }
 
@@ -323,194 +374,364 @@ impl<'de> Deserialize<'de> for RawScalarOrVec {
     }
 }
 
-#[derive(Debug, Deserialize)]
+/// Rotation of an element frame, applied as R = Rz(yaw) Ry(pitch) Rx(roll).
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Frame")]
 #[serde(deny_unknown_fields)]
 struct RawFrame {
+    /// Rotation about x [rad] (default 0).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     roll: Option<SExpr>,
+    /// Rotation about y [rad] (default 0).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     pitch: Option<SExpr>,
+    /// Rotation about z [rad] (default 0).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     yaw: Option<SExpr>,
 }
 
-#[derive(Debug, Deserialize)]
+/// A force element; `type` decides which keys apply.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Element", transform = schema::element_variants)]
 #[serde(deny_unknown_fields)]
 struct RawElement {
+    /// Name of the element, unique in its scope.
+    #[schemars(with = "String")]
     name: YSpanned<String>,
+    /// Element type: spring_damper, series_spring_damper, bump_stop, torsion, force_law or wheel_rail.
     #[serde(rename = "type")]
+    #[schemars(with = "String")]
     kind: YSpanned<String>,
+    /// The `from` attachment: a body name (at its centre of gravity) or `{body, at: [x, y, z]}` in body coordinates [m]; `ground` is the track frame.
     #[serde(default)]
+    #[schemars(with = "Option<RawAttach>")]
     from: Option<YSpanned<RawAttach>>,
+    /// The `to` attachment: a body name or `{body, at: [x, y, z]}`; the element force on it is −f.
     #[serde(default)]
+    #[schemars(with = "Option<RawAttach>")]
     to: Option<YSpanned<RawAttach>>,
+    /// Stiffness: [kx, ky, kz] in the element frame [N/m] (spring_damper), or a single value [N/m, N m/rad for torsion].
     #[serde(default)]
+    #[schemars(with = "Option<RawScalarOrVec>")]
     stiffness: Option<YSpanned<RawScalarOrVec>>,
+    /// Damping: [cx, cy, cz] in the element frame [N s/m] (spring_damper), or a single value [N s/m, N m s/rad for torsion].
     #[serde(default)]
+    #[schemars(with = "Option<RawScalarOrVec>")]
     damping: Option<YSpanned<RawScalarOrVec>>,
+    /// Rotational stiffness [k_roll, k_pitch, k_yaw] [N m/rad] (default zero).
     #[serde(default)]
+    #[schemars(with = "Option<schema::Vec3>")]
     rotational_stiffness: Option<SVec3>,
+    /// Rotational damping [c_roll, c_pitch, c_yaw] [N m s/rad] (default zero).
     #[serde(default)]
+    #[schemars(with = "Option<schema::Vec3>")]
     rotational_damping: Option<SVec3>,
+    /// Force on the `to` body at zero deflection, in the element frame [N] (default zero).
     #[serde(default)]
+    #[schemars(with = "Option<schema::Vec3>")]
     preload: Option<SVec3>,
+    /// Rotation of the element frame from the track frame (default: aligned).
     #[serde(default)]
+    #[schemars(with = "Option<RawFrame>")]
     frame: Option<YSpanned<RawFrame>>,
+    /// Line of action: an axis x, y, z of the track frame or a vector [ux, uy, uz].
     #[serde(default)]
+    #[schemars(with = "Option<RawDirection>")]
     direction: Option<YSpanned<RawDirection>>,
+    /// Free play before the bump stop engages [m].
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     clearance: Option<SExpr>,
+    /// Force against compression beyond the clearance: rows [compression m, force N], piecewise linear.
     #[serde(default)]
+    #[schemars(with = "Option<Vec<[RawExpr; 2]>>")]
     table: Option<YSpanned<Vec<[SExpr; 2]>>>,
+    /// Rotation axis of the torsion element: roll, pitch or yaw.
     #[serde(default)]
+    #[schemars(with = "Option<schema::RotationAxis>")]
     axis: Option<YSpanned<String>>,
+    /// Tension force [N] as an expression of the deflection `d` [m], its rate `v` [m/s] and time `t` [s].
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     force: Option<SExpr>,
     // wheel_rail
+    /// The wheelset body this contact acts on (the element runs from `ground` to it).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     wheelset: Option<YSpanned<String>>,
+    /// Wheel profile of both wheels: a built-in name (S1002), `cone(λ)` or a profile file.
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     wheel: Option<YSpanned<String>>,
+    /// Wheel profile of the left wheel (overrides `wheel`).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     wheel_left: Option<YSpanned<String>>,
+    /// Wheel profile of the right wheel (overrides `wheel`).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     wheel_right: Option<YSpanned<String>>,
+    /// Rail profile of both rails: a built-in name (54E1, 60E1) or a profile file.
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     rail: Option<YSpanned<String>>,
+    /// Rail profile of the left rail (overrides `rail`).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     rail_left: Option<YSpanned<String>>,
+    /// Rail profile of the right rail (overrides `rail`).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     rail_right: Option<YSpanned<String>>,
+    /// A precomputed contact table instead of profiles: a CSV written by `engine contact`, or a DYTSI RSGEO table (`.dat`).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     contact_table: Option<YSpanned<String>>,
+    /// Rail inclination: `1:20`, `1:40`, `none`, or an angle [rad].
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     inclination: Option<SExpr>,
+    /// Track gauge, measured 14 mm below the running surface [m] (default 1.435).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     gauge: Option<SExpr>,
+    /// Flange-back spacing [m] (default 1.360).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     flange_back: Option<SExpr>,
+    /// Nominal rolling radius of both wheels [m].
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     radius: Option<SExpr>,
+    /// Nominal rolling radius of the left wheel [m] (overrides `radius`).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     radius_left: Option<SExpr>,
+    /// Nominal rolling radius of the right wheel [m] (overrides `radius`).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     radius_right: Option<SExpr>,
+    /// Include the wheelset roll in the rigid contact search (default true).
     #[serde(default)]
+    #[schemars(with = "Option<bool>")]
     roll: Option<YSpanned<bool>>,
+    /// Lateral half-range ±y_max of the contact table [m] (default 0.015).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     y_max: Option<SExpr>,
+    /// Lateral step of the contact table [m] (default 1e-4).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     y_step: Option<SExpr>,
+    /// Creep-force law (default kalker_linear).
     #[serde(default)]
+    #[schemars(with = "Option<schema::CreepLaw>")]
     creep: Option<YSpanned<String>>,
+    /// Friction coefficient μ (needed by the saturated laws; default 0.4 for the Nadal limit otherwise).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     friction: Option<SExpr>,
+    /// Normal contact: `elastic` (Hertz from the penetration; z and roll of the wheelset free, the default) or `track` (z prescribed by the track).
     #[serde(default)]
+    #[schemars(with = "Option<schema::NormalContact>")]
     normal: Option<YSpanned<String>>,
+    /// Young's modulus [Pa] (default steel: 2.1e11 with Poisson 0.3).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     young: Option<SExpr>,
+    /// Poisson's ratio (default 0.3).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     poisson: Option<SExpr>,
+    /// Shear modulus [Pa] (with `poisson`, instead of `young`).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     shear: Option<SExpr>,
+    /// Stop the run when Y/Q exceeds this limit: `nadal` (the default, from the flange angle and μ), a number, or `none`.
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     derailment: Option<SExpr>,
+    /// Stop the run when a wheel lifts off (default true).
     #[serde(default)]
+    #[schemars(with = "Option<bool>")]
     stop_on_lift_off: Option<YSpanned<bool>>,
+    /// Damping of the elastic normal contact along the contact normal [N s/m] (default 0).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     normal_damping: Option<SExpr>,
+    /// Factor on the creepages passed to the creep law (default 1).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     creep_scale: Option<SExpr>,
 }
 
-#[derive(Debug, Deserialize)]
+/// The track: irregularities from a record file or synthesised from a spectrum, on tangent track.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Track", transform = schema::track_sources)]
 #[serde(deny_unknown_fields)]
 struct RawTrack {
+    /// An EN 13848-1 track record (CSV), relative to the model file.
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     record: Option<YSpanned<String>>,
+    /// A named spectrum to synthesise: german-low, german-high, fra-1 … fra-6, tbt3352.
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     spectrum: Option<YSpanned<String>>,
+    /// A spectrum table file to synthesise from, relative to the model file.
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     spectrum_table: Option<YSpanned<String>>,
+    /// Seed of the synthetic realisation, a non-negative integer (default 1).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     seed: Option<SExpr>,
+    /// Length of the synthetic track [m] (required with a spectrum).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     length: Option<SExpr>,
+    /// Sample spacing of the synthetic track [m] (default 0.25).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     dx: Option<SExpr>,
+    /// Wavelength band [shortest, longest] kept in the synthesis [m] (default: the whole spectrum).
     #[serde(default)]
+    #[schemars(with = "Option<schema::Vec2>")]
     band: Option<SVec2>,
+    /// Distance along the track of the model origin at t = 0 [m] (default 0).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     start: Option<SExpr>,
+    /// Length over which the irregularity fades in and out at the ends of the track data [m] (default 20).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     taper: Option<SExpr>,
+    /// Length ahead of the leading wheelset over which the irregularities fade in [m] (default 50; 0: start on the irregular track).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     run_in: Option<SExpr>,
+    /// Half the contact-point base that turns cross level into a roll angle [m] (default 0.75).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     half_base: Option<SExpr>,
 }
 
 type SVec2 = YSpanned<Vec<SExpr>>;
 
-#[derive(Debug, Deserialize)]
+/// A reusable group of bodies, elements and nested instances with its own parameters.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Template")]
 #[serde(deny_unknown_fields)]
 struct RawTemplate {
+    /// Parameters of the template with their default values; an instance may override them.
     #[serde(default)]
+    #[schemars(with = "Ordered<RawExpr>")]
     parameters: Ordered<SExpr>,
+    /// Bodies of the template, named `<instance>.<body>` once placed.
     #[serde(default)]
+    #[schemars(with = "Vec<RawBody>")]
     bodies: Vec<YSpanned<RawBody>>,
+    /// Elements of the template; attachments name bodies of the template, or outer bodies.
     #[serde(default)]
+    #[schemars(with = "Vec<RawElement>")]
     elements: Vec<YSpanned<RawElement>>,
+    /// Templates placed inside this one.
     #[serde(default)]
+    #[schemars(with = "Vec<RawInstance>")]
     instances: Vec<YSpanned<RawInstance>>,
 }
 
-#[derive(Debug, Deserialize)]
+/// A placement of a template.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Instance")]
 #[serde(deny_unknown_fields)]
 struct RawInstance {
+    /// Name of the instance: the prefix of its bodies and elements.
+    #[schemars(with = "String")]
     name: YSpanned<String>,
+    /// The template placed.
+    #[schemars(with = "String")]
     template: YSpanned<String>,
+    /// Offset added to the positions of the template's bodies [m] (default [0, 0, 0]).
     #[serde(default)]
+    #[schemars(with = "Option<schema::Vec3>")]
     offset: Option<SVec3>,
+    /// Overrides of the template's parameters.
     #[serde(default)]
+    #[schemars(with = "Ordered<RawExpr>")]
     parameters: Ordered<SExpr>,
 }
 
-#[derive(Debug, Deserialize)]
+/// One output channel: a component of a body point's motion, or of an element's force or deflection, or a named element channel.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Output", transform = schema::output_forms)]
 #[serde(deny_unknown_fields)]
 struct RawOutput {
+    /// Channel name (default: built from the body or element, quantity and direction).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     name: Option<YSpanned<String>>,
+    /// Body whose motion is written.
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     body: Option<YSpanned<String>>,
+    /// Point of the body in body coordinates [m] (default: the centre of gravity).
     #[serde(default)]
+    #[schemars(with = "Option<schema::Vec3>")]
     at: Option<SVec3>,
+    /// Element whose force, deflection or channel is written.
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     element: Option<YSpanned<String>>,
+    /// What is measured: displacement (or position), velocity, acceleration (bodies); force, deflection (elements).
     #[serde(default)]
+    #[schemars(with = "Option<schema::QuantityName>")]
     quantity: Option<YSpanned<String>>,
+    /// Component: x, y, z, roll, pitch or yaw.
     #[serde(default)]
+    #[schemars(with = "Option<schema::CoordName>")]
     direction: Option<YSpanned<String>>,
+    /// A named channel of an element (e.g. `left.N`, `left.YQ`, `sum_Y` of a wheel_rail element).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     channel: Option<YSpanned<String>>,
 }
 
-#[derive(Debug, Deserialize)]
+/// Settings of the time integration.
+#[derive(Debug, Deserialize, JsonSchema)]
+#[schemars(rename = "Simulation")]
 #[serde(deny_unknown_fields)]
 struct RawSimulation {
+    /// Simulated time [s] (default 10).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     duration: Option<SExpr>,
+    /// Rows written per second [Hz] (default 100).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     output_rate: Option<SExpr>,
+    /// Integration method (default bdf).
     #[serde(default)]
+    #[schemars(with = "Option<String>")]
     integrator: Option<YSpanned<String>>,
+    /// Relative tolerance (default 1e-6).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     rtol: Option<SExpr>,
+    /// Absolute tolerance (default 1e-9).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     atol: Option<SExpr>,
+    /// Largest step [s] (default: no limit).
     #[serde(default)]
+    #[schemars(with = "Option<RawExpr>")]
     max_step: Option<SExpr>,
+    /// Start state: `equilibrium` (static equilibrium at t = 0, the default) or `nominal`.
     #[serde(default)]
+    #[schemars(with = "Option<schema::StartKind>")]
     start: Option<YSpanned<String>>,
 }
 

@@ -1,0 +1,421 @@
+//! The JSON Schema of the YAML model file (`engine schema`, `docs/model.schema.json`).
+//!
+//! The schema is derived from the loader's raw structs (`#[derive(JsonSchema)]` beside
+//! `Deserialize`, doc comments as descriptions). The types the loader reads with a visitor of
+//! its own (numbers or expressions, attachments, directions, inertia, ordered maps) have their
+//! schemas written here by hand, and three transforms add what a struct cannot say: which keys
+//! each element type takes, and the alternative forms of an output and of a track.
+
+use std::borrow::Cow;
+
+use schemars::{JsonSchema, Schema, SchemaGenerator, json_schema};
+use serde_json::{Map, Value};
+
+use super::{Ordered, RawAttach, RawDirection, RawExpr, RawInertia, RawModel, RawScalarOrVec};
+
+/// The coordinate names the loader accepts (`Coord::parse`).
+const COORDS: [&str; 9] = [
+    "x", "y", "z", "roll", "pitch", "yaw", "phi", "theta", "psi",
+];
+
+/// The JSON Schema (draft 2020-12) of a YAML model file.
+pub fn schema() -> Value {
+    let generator = schemars::generate::SchemaSettings::draft2020_12().into_generator();
+    let mut root = generator.into_root_schema_for::<RawModel>();
+    root.insert("title".into(), "Railway vehicle model (YAML)".into());
+    root.to_value()
+}
+
+/// The schema as `engine schema` prints it and `docs/model.schema.json` holds it: pretty JSON
+/// with sorted keys and a final newline.
+pub fn schema_text() -> String {
+    let mut text = serde_json::to_string_pretty(&schema()).expect("a schema serialises");
+    text.push('\n');
+    text
+}
+
+impl JsonSchema for RawExpr {
+    fn schema_name() -> Cow<'static, str> {
+        "Expression".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "A number or an expression of the parameters in scope (operators + - * / ^, comparisons, functions such as sin, sqrt, min, max, clamp, if).",
+            "type": ["number", "string"]
+        })
+    }
+}
+
+impl<V: JsonSchema> JsonSchema for Ordered<V> {
+    fn inline_schema() -> bool {
+        true
+    }
+    fn schema_name() -> Cow<'static, str> {
+        format!("Map_of_{}", V::schema_name()).into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "type": "object",
+            "additionalProperties": generator.subschema_for::<V>()
+        })
+    }
+}
+
+/// A list of three expressions `[x, y, z]` (schema only).
+pub(super) struct Vec3;
+
+impl JsonSchema for Vec3 {
+    fn schema_name() -> Cow<'static, str> {
+        "Vector3".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "Three values [x, y, z], each a number or an expression.",
+            "type": "array",
+            "items": generator.subschema_for::<RawExpr>(),
+            "minItems": 3,
+            "maxItems": 3
+        })
+    }
+}
+
+/// A list of two expressions `[a, b]` (schema only).
+pub(super) struct Vec2;
+
+impl JsonSchema for Vec2 {
+    fn schema_name() -> Cow<'static, str> {
+        "Vector2".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "Two values [a, b], each a number or an expression.",
+            "type": "array",
+            "items": generator.subschema_for::<RawExpr>(),
+            "minItems": 2,
+            "maxItems": 2
+        })
+    }
+}
+
+/// String markers whose schema is an enumeration of names (schema only).
+macro_rules! names {
+    ($($ty:ident $name:literal $desc:literal [$($v:literal),* $(,)?];)*) => {$(
+        pub(super) struct $ty;
+        impl JsonSchema for $ty {
+            fn schema_name() -> Cow<'static, str> {
+                $name.into()
+            }
+            fn json_schema(_: &mut SchemaGenerator) -> Schema {
+                json_schema!({
+                    "description": $desc,
+                    "type": "string",
+                    "enum": [$($v),*]
+                })
+            }
+        }
+    )*};
+}
+
+names! {
+    CoordName "Coordinate" "A body coordinate: x, y, z, roll, pitch, yaw (phi, theta, psi are accepted for the rotations)."
+        ["x", "y", "z", "roll", "pitch", "yaw", "phi", "theta", "psi"];
+    RotationAxis "RotationAxis" "A rotation axis: roll, pitch or yaw (or phi, theta, psi)."
+        ["roll", "pitch", "yaw", "phi", "theta", "psi"];
+    StartKind "StartKind" "The start state of a run."
+        ["equilibrium", "nominal"];
+    QuantityName "Quantity" "What an output channel measures."
+        ["displacement", "position", "velocity", "acceleration", "force", "deflection"];
+    CreepLaw "CreepLaw" "A creep-force law (kalker and linear are other names of kalker_linear; none: no creep forces)."
+        ["kalker_linear", "kalker", "linear", "johnson_vermeulen", "shen_hedrick_elkins", "fastsim", "polach", "none"];
+    NormalContact "NormalContact" "The normal contact of a wheel_rail element."
+        ["elastic", "track"];
+}
+
+/// The prescribed coordinates of a body: coordinate name → expression of `t`, or `track`.
+pub(super) struct Prescribed;
+
+impl JsonSchema for Prescribed {
+    fn inline_schema() -> bool {
+        true
+    }
+    fn schema_name() -> Cow<'static, str> {
+        "Prescribed".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "type": "object",
+            "propertyNames": {"enum": COORDS},
+            "additionalProperties": generator.subschema_for::<RawExpr>()
+        })
+    }
+}
+
+/// Initial values by `<body>.<coordinate>`.
+pub(super) struct Initial;
+
+impl JsonSchema for Initial {
+    fn inline_schema() -> bool {
+        true
+    }
+    fn schema_name() -> Cow<'static, str> {
+        "Initial".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "type": "object",
+            "propertyNames": {"pattern": format!("^.+\\.({})$", COORDS.join("|"))},
+            "additionalProperties": generator.subschema_for::<RawExpr>()
+        })
+    }
+}
+
+impl JsonSchema for RawInertia {
+    fn schema_name() -> Cow<'static, str> {
+        "Inertia".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        let e = generator.subschema_for::<RawExpr>();
+        json_schema!({
+            "description": "Principal moments [Ixx, Iyy, Izz] or a tensor {xx, yy, zz, xy, xz, yz} (products of inertia default to 0) [kg m²].",
+            "oneOf": [
+                {"type": "array", "items": e, "minItems": 3, "maxItems": 3},
+                {
+                    "type": "object",
+                    "properties": {"xx": e, "yy": e, "zz": e, "xy": e, "xz": e, "yz": e},
+                    "required": ["xx", "yy", "zz"],
+                    "additionalProperties": false
+                }
+            ]
+        })
+    }
+}
+
+impl JsonSchema for RawAttach {
+    fn schema_name() -> Cow<'static, str> {
+        "Attachment".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        let at = generator.subschema_for::<Vec3>();
+        json_schema!({
+            "description": "A body name (the element acts at its centre of gravity) or {body, at: [x, y, z]} with the point in body coordinates [m]; `ground` is the track frame.",
+            "oneOf": [
+                {"type": "string"},
+                {
+                    "type": "object",
+                    "properties": {"body": {"type": "string"}, "at": at},
+                    "required": ["body"],
+                    "additionalProperties": false
+                }
+            ]
+        })
+    }
+}
+
+impl JsonSchema for RawDirection {
+    fn schema_name() -> Cow<'static, str> {
+        "Direction".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        let v = generator.subschema_for::<Vec3>();
+        json_schema!({
+            "description": "An axis of the track frame (x, y, z) or a vector [ux, uy, uz].",
+            "oneOf": [{"type": "string", "enum": ["x", "y", "z"]}, v]
+        })
+    }
+}
+
+impl JsonSchema for RawScalarOrVec {
+    fn schema_name() -> Cow<'static, str> {
+        "ScalarOrVector3".into()
+    }
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        let e = generator.subschema_for::<RawExpr>();
+        let v = generator.subschema_for::<Vec3>();
+        json_schema!({
+            "description": "A single value or three values [x, y, z] (which one depends on the element type).",
+            "anyOf": [e, v]
+        })
+    }
+}
+
+fn props(schema: &Schema) -> Map<String, Value> {
+    schema
+        .get("properties")
+        .and_then(Value::as_object)
+        .cloned()
+        .unwrap_or_default()
+}
+
+fn nullable(schema: Value) -> Value {
+    serde_json::json!({"anyOf": [schema, {"type": "null"}]})
+}
+
+/// A property schema with a new description and value schema.
+fn described(description: &str, value: Value) -> Value {
+    let mut v = nullable(value);
+    v["description"] = description.into();
+    v
+}
+
+/// The keys of each element type, from the loader's own table
+/// ([`crate::spec::ELEMENT_TYPE_KEYS`]), with the required ones and the value forms that
+/// depend on the type.
+pub(super) fn element_variants(schema: &mut Schema) {
+    let all = props(schema);
+    let expr = serde_json::json!({"$ref": "#/$defs/Expression"});
+    let vec3 = serde_json::json!({"$ref": "#/$defs/Vector3"});
+    let mut variants = Vec::new();
+    for (ty, keys) in crate::spec::ELEMENT_TYPE_KEYS {
+        let mut p = Map::new();
+        p.insert("name".into(), all["name"].clone());
+        p.insert(
+            "type".into(),
+            serde_json::json!({"description": all["type"]["description"], "const": ty}),
+        );
+        let wheel_rail = *ty == "wheel_rail";
+        let ends: &[&str] = if wheel_rail {
+            &["wheelset"]
+        } else {
+            &["from", "to"]
+        };
+        for k in ends.iter().chain(keys.iter()) {
+            p.insert((*k).into(), all[*k].clone());
+        }
+        let mut required: Vec<&str> = vec!["name", "type"];
+        required.extend(ends);
+        let mut extra = Map::new();
+        match *ty {
+            "spring_damper" => {
+                p.insert(
+                    "stiffness".into(),
+                    described(
+                        "Stiffness [kx, ky, kz] along the element axes [N/m] (default zero).",
+                        vec3.clone(),
+                    ),
+                );
+                p.insert(
+                    "damping".into(),
+                    described(
+                        "Damping [cx, cy, cz] along the element axes [N s/m] (default zero).",
+                        vec3.clone(),
+                    ),
+                );
+            }
+            "series_spring_damper" => {
+                p.insert(
+                    "stiffness".into(),
+                    described("Stiffness of the end spring [N/m].", expr.clone()),
+                );
+                p.insert(
+                    "damping".into(),
+                    described("Damping of the damper [N s/m].", expr.clone()),
+                );
+                required.extend(["direction", "stiffness", "damping"]);
+            }
+            "bump_stop" => {
+                p.insert(
+                    "stiffness".into(),
+                    described(
+                        "Stiffness beyond the clearance [N/m] (instead of a table).",
+                        expr.clone(),
+                    ),
+                );
+                required.extend(["direction", "clearance"]);
+                extra.insert(
+                    "anyOf".into(),
+                    serde_json::json!([{"required": ["table"]}, {"required": ["stiffness"]}]),
+                );
+            }
+            "torsion" => {
+                p.insert(
+                    "stiffness".into(),
+                    described("Torsional stiffness [N m/rad].", expr.clone()),
+                );
+                p.insert(
+                    "damping".into(),
+                    described("Torsional damping [N m s/rad] (default 0).", expr.clone()),
+                );
+                required.extend(["axis", "stiffness"]);
+            }
+            "force_law" => required.extend(["direction", "force"]),
+            _ => {}
+        }
+        let mut v = Map::new();
+        v.insert("title".into(), (*ty).into());
+        v.insert("type".into(), "object".into());
+        v.insert("properties".into(), Value::Object(p));
+        v.insert("required".into(), serde_json::json!(required));
+        v.insert("additionalProperties".into(), false.into());
+        v.extend(extra);
+        variants.push(Value::Object(v));
+    }
+    let types: Vec<&str> = crate::spec::ELEMENT_TYPE_KEYS
+        .iter()
+        .map(|(t, _)| *t)
+        .collect();
+    let description = schema.get("description").cloned();
+    *schema = json_schema!({
+        "type": "object",
+        "properties": {
+            "name": all["name"],
+            "type": {"description": all["type"]["description"], "enum": types}
+        },
+        "required": ["name", "type"],
+        "oneOf": variants
+    });
+    if let Some(d) = description {
+        schema.insert("description".into(), d);
+    }
+}
+
+/// An output names a body with a quantity and a direction, or an element with a quantity and
+/// a direction or with a channel.
+pub(super) fn output_forms(schema: &mut Schema) {
+    schema.insert(
+        "oneOf".into(),
+        serde_json::json!([
+            {
+                "title": "body output",
+                "required": ["body", "quantity", "direction"],
+                "properties": {"element": false, "channel": false}
+            },
+            {
+                "title": "element output",
+                "required": ["element", "quantity", "direction"],
+                "properties": {"body": false, "at": false, "channel": false}
+            },
+            {
+                "title": "element channel",
+                "required": ["element", "channel"],
+                "properties": {"body": false, "at": false, "quantity": false, "direction": false}
+            }
+        ]),
+    );
+}
+
+/// A track reads a record, or synthesises from a named spectrum or a spectrum table.
+pub(super) fn track_sources(schema: &mut Schema) {
+    schema.insert(
+        "oneOf".into(),
+        serde_json::json!([
+            {
+                "title": "record",
+                "required": ["record"],
+                "properties": {
+                    "spectrum": false, "spectrum_table": false,
+                    "seed": false, "length": false, "dx": false
+                }
+            },
+            {
+                "title": "named spectrum",
+                "required": ["spectrum", "length"],
+                "properties": {"record": false, "spectrum_table": false}
+            },
+            {
+                "title": "spectrum table",
+                "required": ["spectrum_table", "length"],
+                "properties": {"record": false, "spectrum": false}
+            }
+        ]),
+    );
+}
