@@ -59,6 +59,7 @@ enum Command {
     /// pass/fail and source per check (exit code 1 if any check fails).
     Validate(validate::ValidateArgs),
     /// Print the JSON Schema of the YAML model file (for editors and validators)
+    #[command(long_about = schema::LONG_ABOUT)]
     Schema(schema::SchemaArgs),
 }
 

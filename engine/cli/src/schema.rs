@@ -5,15 +5,15 @@ use std::path::PathBuf;
 use clap::Args;
 use engine::diag::Error;
 
-#[derive(Args, Debug)]
-#[command(
-    long_about = "Print the JSON Schema (draft 2020-12) of the YAML model file.\n\n\
-The schema describes every key of a model file with its type and meaning; editors use it \
-for completion and checking as you type. With the YAML language server, put\n\n  \
+/// The long help of `engine schema`.
+pub const LONG_ABOUT: &str = "Print the JSON Schema (draft 2020-12) of the YAML model file.\n\n\
+The schema describes every key of a model file with its type and meaning; editors use it for \
+completion and checking as you type. With the YAML language server, put\n\n    \
 # yaml-language-server: $schema=<path or URL of model.schema.json>\n\n\
 on the first line of a model file. The repository ships the same schema as \
-docs/model.schema.json; docs/model-reference.md explains every key."
-)]
+docs/model.schema.json; docs/model-reference.md explains every key.";
+
+#[derive(Args, Debug)]
 pub struct SchemaArgs {
     /// Output file [default: standard output]
     #[arg(long)]

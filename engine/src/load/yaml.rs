@@ -130,10 +130,11 @@ impl<V> Default for Ordered<V> {
 #[serde(deny_unknown_fields)]
 struct RawModel {
     /// Name of the model (reports, `engine check`).
-    #[schemars(with = "String")]
+    #[schemars(with = "schema::Text")]
     name: YSpanned<String>,
     /// Free text describing the model.
     #[serde(default)]
+    #[schemars(with = "Option<schema::Text>")]
     description: Option<String>,
     /// Named values in file order: each a number or an expression of the parameters above it.
     #[serde(default)]
@@ -195,7 +196,7 @@ struct RawModel {
 #[serde(deny_unknown_fields)]
 struct RawBody {
     /// Name of the body, unique in its scope; `ground` is the track frame.
-    #[schemars(with = "String")]
+    #[schemars(with = "schema::Text")]
     name: YSpanned<String>,
     /// Mass [kg].
     #[schemars(with = "RawExpr")]
@@ -399,11 +400,11 @@ struct RawFrame {
 #[serde(deny_unknown_fields)]
 struct RawElement {
     /// Name of the element, unique in its scope.
-    #[schemars(with = "String")]
+    #[schemars(with = "schema::Text")]
     name: YSpanned<String>,
     /// Element type: spring_damper, series_spring_damper, bump_stop, torsion, force_law or wheel_rail.
     #[serde(rename = "type")]
-    #[schemars(with = "String")]
+    #[schemars(with = "schema::Text")]
     kind: YSpanned<String>,
     /// The `from` attachment: a body name (at its centre of gravity) or `{body, at: [x, y, z]}` in body coordinates [m]; `ground` is the track frame.
     #[serde(default)]
@@ -460,35 +461,35 @@ struct RawElement {
     // wheel_rail
     /// The wheelset body this contact acts on (the element runs from `ground` to it).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     wheelset: Option<YSpanned<String>>,
     /// Wheel profile of both wheels: a built-in name (S1002), `cone(λ)` or a profile file.
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     wheel: Option<YSpanned<String>>,
     /// Wheel profile of the left wheel (overrides `wheel`).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     wheel_left: Option<YSpanned<String>>,
     /// Wheel profile of the right wheel (overrides `wheel`).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     wheel_right: Option<YSpanned<String>>,
     /// Rail profile of both rails: a built-in name (54E1, 60E1) or a profile file.
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     rail: Option<YSpanned<String>>,
     /// Rail profile of the left rail (overrides `rail`).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     rail_left: Option<YSpanned<String>>,
     /// Rail profile of the right rail (overrides `rail`).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     rail_right: Option<YSpanned<String>>,
     /// A precomputed contact table instead of profiles: a CSV written by `engine contact`, or a DYTSI RSGEO table (`.dat`).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     contact_table: Option<YSpanned<String>>,
     /// Rail inclination: `1:20`, `1:40`, `none`, or an angle [rad].
     #[serde(default)]
@@ -575,15 +576,15 @@ struct RawElement {
 struct RawTrack {
     /// An EN 13848-1 track record (CSV), relative to the model file.
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     record: Option<YSpanned<String>>,
     /// A named spectrum to synthesise: german-low, german-high, fra-1 … fra-6, tbt3352.
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     spectrum: Option<YSpanned<String>>,
     /// A spectrum table file to synthesise from, relative to the model file.
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     spectrum_table: Option<YSpanned<String>>,
     /// Seed of the synthetic realisation, a non-negative integer (default 1).
     #[serde(default)]
@@ -650,10 +651,10 @@ struct RawTemplate {
 #[serde(deny_unknown_fields)]
 struct RawInstance {
     /// Name of the instance: the prefix of its bodies and elements.
-    #[schemars(with = "String")]
+    #[schemars(with = "schema::Text")]
     name: YSpanned<String>,
     /// The template placed.
-    #[schemars(with = "String")]
+    #[schemars(with = "schema::Text")]
     template: YSpanned<String>,
     /// Offset added to the positions of the template's bodies [m] (default [0, 0, 0]).
     #[serde(default)]
@@ -672,11 +673,11 @@ struct RawInstance {
 struct RawOutput {
     /// Channel name (default: built from the body or element, quantity and direction).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     name: Option<YSpanned<String>>,
     /// Body whose motion is written.
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     body: Option<YSpanned<String>>,
     /// Point of the body in body coordinates [m] (default: the centre of gravity).
     #[serde(default)]
@@ -684,7 +685,7 @@ struct RawOutput {
     at: Option<SVec3>,
     /// Element whose force, deflection or channel is written.
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     element: Option<YSpanned<String>>,
     /// What is measured: displacement (or position), velocity, acceleration (bodies); force, deflection (elements).
     #[serde(default)]
@@ -696,7 +697,7 @@ struct RawOutput {
     direction: Option<YSpanned<String>>,
     /// A named channel of an element (e.g. `left.N`, `left.YQ`, `sum_Y` of a wheel_rail element).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     channel: Option<YSpanned<String>>,
 }
 
@@ -715,7 +716,7 @@ struct RawSimulation {
     output_rate: Option<SExpr>,
     /// Integration method (default bdf).
     #[serde(default)]
-    #[schemars(with = "Option<String>")]
+    #[schemars(with = "Option<schema::Text>")]
     integrator: Option<YSpanned<String>>,
     /// Relative tolerance (default 1e-6).
     #[serde(default)]

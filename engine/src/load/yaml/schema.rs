@@ -61,6 +61,22 @@ impl<V: JsonSchema> JsonSchema for Ordered<V> {
     }
 }
 
+/// A text: YAML reads `54E1` as a number and `true` as a boolean, the loader takes either
+/// as the text written (schema only).
+pub(super) struct Text;
+
+impl JsonSchema for Text {
+    fn schema_name() -> Cow<'static, str> {
+        "Text".into()
+    }
+    fn json_schema(_: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "description": "A text (a YAML number or boolean is read as the text written, e.g. 54E1).",
+            "type": ["string", "number", "boolean"]
+        })
+    }
+}
+
 /// A list of three expressions `[x, y, z]` (schema only).
 pub(super) struct Vec3;
 
@@ -196,13 +212,14 @@ impl JsonSchema for RawAttach {
     }
     fn json_schema(generator: &mut SchemaGenerator) -> Schema {
         let at = generator.subschema_for::<Vec3>();
+        let text = generator.subschema_for::<Text>();
         json_schema!({
             "description": "A body name (the element acts at its centre of gravity) or {body, at: [x, y, z]} with the point in body coordinates [m]; `ground` is the track frame.",
             "oneOf": [
-                {"type": "string"},
+                text,
                 {
                     "type": "object",
-                    "properties": {"body": {"type": "string"}, "at": at},
+                    "properties": {"body": text, "at": at},
                     "required": ["body"],
                     "additionalProperties": false
                 }
