@@ -40,10 +40,12 @@ use signal::{Band, butterworth};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PsdPlotConfig {
+    /// Title of the figure.
     pub title: String,
     /// File name stem (`psd_<file>.svg`); defaults to a slug of the title.
     #[serde(default)]
     pub file: Option<String>,
+    /// Channels overlaid in the figure.
     pub channels: Vec<String>,
 }
 
@@ -52,11 +54,15 @@ pub struct PsdPlotConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ComfortPoint {
+    /// Name of the floor point in the report.
     pub name: String,
+    /// Channel of the longitudinal acceleration [m/s²].
     #[serde(default)]
     pub x: Option<String>,
+    /// Channel of the lateral acceleration [m/s²].
     #[serde(default)]
     pub y: Option<String>,
+    /// Channel of the vertical acceleration [m/s²].
     #[serde(default)]
     pub z: Option<String>,
 }
@@ -65,10 +71,15 @@ pub struct ComfortPoint {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AxleChannels {
+    /// Name of the axle in the report.
     pub name: String,
+    /// Channel of the lateral force Y on the left wheel [N].
     pub y_left: String,
+    /// Channel of the vertical force Q on the left wheel [N].
     pub q_left: String,
+    /// Channel of the lateral force Y on the right wheel [N].
     pub y_right: String,
+    /// Channel of the vertical force Q on the right wheel [N].
     pub q_right: String,
     /// Static wheel load Q0 [N]; by default the mean of each wheel's Q over the run.
     #[serde(default)]
@@ -79,6 +90,7 @@ pub struct AxleChannels {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SafetyConfig {
+    /// The axles evaluated.
     pub axles: Vec<AxleChannels>,
     /// Travelled distance along the track [m]: a channel name, …
     #[serde(default)]
@@ -86,6 +98,7 @@ pub struct SafetyConfig {
     /// … or a constant running speed [m/s] (distance = speed · time).
     #[serde(default)]
     pub speed: Option<f64>,
+    /// Processing settings (EN 14363 / UIC 518).
     #[serde(default)]
     pub settings: SafetySettings,
 }
@@ -97,6 +110,7 @@ pub struct SafetyConfig {
 pub struct PeakReference {
     /// What the row is called in the report ("wheelset lateral").
     pub label: String,
+    /// The channel whose strongest PSD peak is compared.
     pub channel: String,
     /// Reference peak frequencies [Hz] by name ("model (Touati et al. 2018)": 4.38,
     /// "measurement (Touati et al. 2018)": 4.93).
@@ -110,10 +124,12 @@ pub struct PeakReference {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TimePlotConfig {
+    /// Title of the figure.
     pub title: String,
     /// File name stem (`time_<file>.svg`); defaults to a slug of the title.
     #[serde(default)]
     pub file: Option<String>,
+    /// Channels overlaid in the figure.
     pub channels: Vec<String>,
 }
 
@@ -129,6 +145,7 @@ pub struct AnalysisConfig {
     /// wheelset is past the track's run-in; otherwise 0.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub run_in_s: Option<f64>,
+    /// Welch settings of the PSDs.
     pub psd: WelchConfig,
     /// Low-pass cut-off applied before the PSD [Hz] (`None`: no filter). Default 10 Hz.
     pub lowpass_hz: Option<f64>,
@@ -149,7 +166,9 @@ pub struct AnalysisConfig {
     pub plots: Vec<PsdPlotConfig>,
     /// Floor points for Sperling and EN 12299.
     pub comfort: Vec<ComfortPoint>,
+    /// Parameter set of EN 12299's vertical weighting W_b.
     pub wb_variant: WbVariant,
+    /// Running-safety evaluation: Y/Q, ΣY (Prud'homme), ΔQ/Q per axle.
     pub safety: Option<SafetyConfig>,
     /// Time-history figures (written by `engine run` and `engine analyze`).
     pub time_plots: Vec<TimePlotConfig>,

@@ -57,6 +57,7 @@ impl Window {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Detrend {
+    /// Nothing removed.
     None,
     /// Remove the segment mean.
     Mean,
@@ -74,7 +75,9 @@ pub struct WelchConfig {
     pub segment_s: f64,
     /// Overlap between segments as a fraction of the segment length, in [0, 1).
     pub overlap: f64,
+    /// The taper applied to each segment.
     pub window: Window,
+    /// What is removed from each segment before windowing.
     pub detrend: Detrend,
 }
 

@@ -267,6 +267,31 @@ fn nullable(schema: Value) -> Value {
     serde_json::json!({"anyOf": [schema, {"type": "null"}]})
 }
 
+/// The schema of an optional property without its `null` alternative.
+fn non_null(mut schema: Value) -> Value {
+    let inner = schema.get("anyOf").and_then(Value::as_array).and_then(|a| match a.as_slice() {
+        [x, n] if n == &serde_json::json!({"type": "null"}) => Some(x.clone()),
+        _ => None,
+    });
+    match inner {
+        Some(Value::Object(mut inner)) => {
+            if let Some(d) = schema.get("description") {
+                inner.insert("description".into(), d.clone());
+            }
+            Value::Object(inner)
+        }
+        _ => {
+            if let Some(t) = schema.get_mut("type")
+                && let Some(types) = t.as_array()
+            {
+                let kept: Vec<Value> = types.iter().filter(|x| *x != "null").cloned().collect();
+                *t = Value::Array(kept);
+            }
+            schema
+        }
+    }
+}
+
 /// A property schema with a new description and value schema.
 fn described(description: &str, value: Value) -> Value {
     let mut v = nullable(value);
@@ -356,6 +381,12 @@ pub(super) fn element_variants(schema: &mut Schema) {
             }
             "force_law" => required.extend(["direction", "force"]),
             _ => {}
+        }
+        // a required key given as null is missing to the loader
+        for k in &required {
+            if let Some(prop) = p.get_mut(*k) {
+                *prop = non_null(prop.take());
+            }
         }
         let mut v = Map::new();
         v.insert("title".into(), (*ty).into());
