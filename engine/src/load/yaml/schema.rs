@@ -321,7 +321,10 @@ pub(super) fn element_variants(schema: &mut Schema) {
             &["from", "to"]
         };
         for k in ends.iter().chain(keys.iter()) {
-            p.insert((*k).into(), all[*k].clone());
+            let prop = all
+                .get(*k)
+                .unwrap_or_else(|| panic!("'{k}' of {ty} is not a field of the raw element"));
+            p.insert((*k).into(), prop.clone());
         }
         let mut required: Vec<&str> = vec!["name", "type"];
         required.extend(ends);
