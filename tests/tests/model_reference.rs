@@ -29,8 +29,10 @@ use serde_json::{Map, Value};
 type Sections = BTreeMap<String, Map<String, Value>>;
 
 fn reference() -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/model-reference.md"))
-        .expect("docs/model-reference.md")
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/model-reference.md"),
+    )
+    .expect("docs/model-reference.md")
 }
 
 /// The properties of a schema node that are keys (not `false`, which forbids a key in one of
@@ -103,18 +105,27 @@ fn reference_sections(text: &str) -> Result<BTreeMap<String, BTreeMap<String, St
                     lines.next();
                     continue;
                 }
-                return Err(format!("the keys of '{section}' are not followed by a table"));
+                return Err(format!(
+                    "the keys of '{section}' are not followed by a table"
+                ));
             }
             started = true;
             let l = lines.next().unwrap();
-            let first = l.trim_start_matches('|').split('|').next().unwrap_or("").trim();
+            let first = l
+                .trim_start_matches('|')
+                .split('|')
+                .next()
+                .unwrap_or("")
+                .trim();
             if first == "key" || first.starts_with("---") {
                 continue;
             }
             let key = first
                 .strip_prefix('`')
                 .and_then(|k| k.strip_suffix('`'))
-                .ok_or_else(|| format!("section '{section}': the key '{first}' is not in backticks"))?;
+                .ok_or_else(|| {
+                    format!("section '{section}': the key '{first}' is not in backticks")
+                })?;
             if rows.insert(key.to_string(), l.to_string()).is_some() {
                 return Err(format!("section '{section}' lists '{key}' twice"));
             }
@@ -162,7 +173,8 @@ fn the_reference_describes_every_key_the_loader_accepts_and_no_other() {
     let schema = engine::load::yaml::schema();
     let expected = schema_sections(&schema);
     let text = reference();
-    let found = reference_sections(&text).unwrap_or_else(|e| panic!("docs/model-reference.md: {e}"));
+    let found =
+        reference_sections(&text).unwrap_or_else(|e| panic!("docs/model-reference.md: {e}"));
     let mut problems = Vec::new();
     for (section, keys) in &expected {
         let Some(rows) = found.get(section) else {

@@ -81,7 +81,10 @@ fn every_shipped_yaml_model_is_valid_by_the_schema() {
         let text = std::fs::read_to_string(m).unwrap();
         engine::load::yaml::load(m).unwrap_or_else(|e| panic!("{}: {e}", m.display()));
         if let Err(e) = v.check(&yaml_to_json(&text)) {
-            panic!("{} is not valid by docs/model.schema.json:\n{e}", m.display());
+            panic!(
+                "{} is not valid by docs/model.schema.json:\n{e}",
+                m.display()
+            );
         }
     }
 }
@@ -98,7 +101,10 @@ fn structurally_wrong_models_are_refused_by_both() {
             "unknown body key",
             "name: m\nbodies:\n  - {name: b, masss: 1}\n".to_string(),
         ),
-        ("boolean mass", "name: m\nbodies:\n  - {name: b, mass: true}\n".to_string()),
+        (
+            "boolean mass",
+            "name: m\nbodies:\n  - {name: b, mass: true}\n".to_string(),
+        ),
         (
             "position of two values",
             "name: m\nbodies:\n  - {name: b, mass: 1, position: [0, 1]}\n".to_string(),
@@ -113,7 +119,9 @@ fn structurally_wrong_models_are_refused_by_both() {
         ),
         (
             "unknown element type",
-            format!("name: m\n{body}elements:\n  - {{name: e, type: spring, from: ground, to: b}}\n"),
+            format!(
+                "name: m\n{body}elements:\n  - {{name: e, type: spring, from: ground, to: b}}\n"
+            ),
         ),
         (
             "scalar stiffness of a spring_damper",
@@ -153,7 +161,9 @@ fn structurally_wrong_models_are_refused_by_both() {
         ),
         (
             "output of a body and an element",
-            format!("name: m\n{body}outputs:\n  - {{body: b, element: e, quantity: force, direction: z}}\n"),
+            format!(
+                "name: m\n{body}outputs:\n  - {{body: b, element: e, quantity: force, direction: z}}\n"
+            ),
         ),
         (
             "output channel of a body",

@@ -32,7 +32,9 @@ use crate::diag::Error;
 
 /// Which parameter set to use for EN 12299's vertical weighting W_b. Two public transcriptions
 /// disagree and the standard was not available (`docs/sources.md` \[EN 12299\], \[BS 6841\]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum WbVariant {
     /// Q4 = 0.63, Q5 = Q6 = 0.8, as in the EN 12299 codes comfpy `filters.py` and PyRidy

@@ -25,7 +25,9 @@ use serde::{Deserialize, Serialize};
 use crate::diag::Error;
 
 /// The taper applied to each segment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Window {
     /// Periodic Hann window w[n] = 0.5 (1 − cos(2π n / N)), the usual choice for Welch.
@@ -54,7 +56,9 @@ impl Window {
 }
 
 /// What is removed from each segment before windowing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Detrend {
     /// Nothing removed.

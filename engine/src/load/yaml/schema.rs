@@ -14,9 +14,7 @@ use serde_json::{Map, Value};
 use super::{Ordered, RawAttach, RawDirection, RawExpr, RawInertia, RawModel, RawScalarOrVec};
 
 /// The coordinate names the loader accepts (`Coord::parse`).
-const COORDS: [&str; 9] = [
-    "x", "y", "z", "roll", "pitch", "yaw", "phi", "theta", "psi",
-];
+const COORDS: [&str; 9] = ["x", "y", "z", "roll", "pitch", "yaw", "phi", "theta", "psi"];
 
 /// The JSON Schema (draft 2020-12) of a YAML model file.
 pub fn schema() -> Value {
@@ -269,10 +267,13 @@ fn nullable(schema: Value) -> Value {
 
 /// The schema of an optional property without its `null` alternative.
 fn non_null(mut schema: Value) -> Value {
-    let inner = schema.get("anyOf").and_then(Value::as_array).and_then(|a| match a.as_slice() {
-        [x, n] if n == &serde_json::json!({"type": "null"}) => Some(x.clone()),
-        _ => None,
-    });
+    let inner = schema
+        .get("anyOf")
+        .and_then(Value::as_array)
+        .and_then(|a| match a.as_slice() {
+            [x, n] if n == &serde_json::json!({"type": "null"}) => Some(x.clone()),
+            _ => None,
+        });
     match inner {
         Some(Value::Object(mut inner)) => {
             if let Some(d) = schema.get("description") {
