@@ -19,10 +19,13 @@ fn shipped_models() -> Vec<PathBuf> {
             if p.is_dir() {
                 walk(&p, out);
             } else {
-                let name = p.file_name().unwrap().to_string_lossy().into_owned();
-                if (name.ends_with(".yaml") || name.ends_with(".yml"))
-                    && !name.ends_with(".urdf.yaml")
-                {
+                let yaml = p.extension().is_some_and(|e| {
+                    e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml")
+                });
+                let urdf_side_file = p
+                    .file_stem()
+                    .is_some_and(|s| Path::new(s).extension().is_some_and(|e| e == "urdf"));
+                if yaml && !urdf_side_file {
                     out.push(p);
                 }
             }

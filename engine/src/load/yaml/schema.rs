@@ -262,7 +262,12 @@ fn props(schema: &Schema) -> Map<String, Value> {
 }
 
 fn nullable(schema: Value) -> Value {
-    serde_json::json!({"anyOf": [schema, {"type": "null"}]})
+    let mut m = Map::new();
+    m.insert(
+        "anyOf".into(),
+        Value::Array(vec![schema, serde_json::json!({"type": "null"})]),
+    );
+    Value::Object(m)
 }
 
 /// The schema of an optional property without its `null` alternative.
