@@ -25,7 +25,6 @@ use crate::spec::{
 use crate::yaml_error::yaml_error;
 
 mod schema;
-pub use schema::{schema, schema_text};
 
 // ---------------------------------------------------------------- raw schema
 
@@ -138,15 +137,15 @@ struct RawModel {
     description: Option<String>,
     /// Named values in file order: each a number or an expression of the parameters above it.
     #[serde(default)]
-    #[schemars(with = "Ordered<RawExpr>")]
+    #[schemars(with = "Ordered<schema::Expression>")]
     parameters: Ordered<SExpr>,
     /// Gravitational acceleration along −z of the track frame [m/s²] (default 9.80665).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     gravity: Option<SExpr>,
     /// Running speed V along the track [m/s] (default 0); expressions may use it as `speed`.
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     speed: Option<SExpr>,
     /// The rigid bodies of the model.
     #[serde(default)]
@@ -199,7 +198,7 @@ struct RawBody {
     #[schemars(with = "schema::Text")]
     name: YSpanned<String>,
     /// Mass [kg].
-    #[schemars(with = "RawExpr")]
+    #[schemars(with = "schema::Expression")]
     mass: SExpr,
     /// Inertia about the centre of gravity in body axes [kg m²]: `[Ixx, Iyy, Izz]` or `{xx, yy, zz, xy, xz, yz}`; needed when a rotation is free or prescribed.
     #[serde(default)]
@@ -219,7 +218,7 @@ struct RawBody {
     prescribed: Ordered<SExpr>,
     /// Nominal spin about the lateral axis [rad/s]: `rolling` (the default for a wheelset of a `wheel_rail` element: V over the rolling radius of the centred contact) or an expression.
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     spin: Option<SExpr>,
 }
 
@@ -382,15 +381,15 @@ impl<'de> Deserialize<'de> for RawScalarOrVec {
 struct RawFrame {
     /// Rotation about x [rad] (default 0).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     roll: Option<SExpr>,
     /// Rotation about y [rad] (default 0).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     pitch: Option<SExpr>,
     /// Rotation about z [rad] (default 0).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     yaw: Option<SExpr>,
 }
 
@@ -444,11 +443,11 @@ struct RawElement {
     direction: Option<YSpanned<RawDirection>>,
     /// Free play before the bump stop engages [m].
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     clearance: Option<SExpr>,
     /// Force against compression beyond the clearance: rows [compression m, force N], piecewise linear.
     #[serde(default)]
-    #[schemars(with = "Option<Vec<[RawExpr; 2]>>")]
+    #[schemars(with = "Option<Vec<[schema::Expression; 2]>>")]
     table: Option<YSpanned<Vec<[SExpr; 2]>>>,
     /// Rotation axis of the torsion element: roll, pitch or yaw.
     #[serde(default)]
@@ -456,7 +455,7 @@ struct RawElement {
     axis: Option<YSpanned<String>>,
     /// Tension force [N] as an expression of the deflection `d` [m], its rate `v` [m/s] and time `t` [s].
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     force: Option<SExpr>,
     // wheel_rail
     /// The wheelset body this contact acts on (the element runs from `ground` to it).
@@ -493,27 +492,27 @@ struct RawElement {
     contact_table: Option<YSpanned<String>>,
     /// Rail inclination: `1:20`, `1:40`, `none`, or an angle [rad].
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     inclination: Option<SExpr>,
     /// Track gauge, measured 14 mm below the running surface [m] (default 1.435).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     gauge: Option<SExpr>,
     /// Flange-back spacing [m] (default 1.360).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     flange_back: Option<SExpr>,
     /// Nominal rolling radius of both wheels [m].
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     radius: Option<SExpr>,
     /// Nominal rolling radius of the left wheel [m] (overrides `radius`).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     radius_left: Option<SExpr>,
     /// Nominal rolling radius of the right wheel [m] (overrides `radius`).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     radius_right: Option<SExpr>,
     /// Include the wheelset roll in the rigid contact search (default true).
     #[serde(default)]
@@ -521,11 +520,11 @@ struct RawElement {
     roll: Option<YSpanned<bool>>,
     /// Lateral half-range ±y_max of the contact table [m] (default 0.015).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     y_max: Option<SExpr>,
     /// Lateral step of the contact table [m] (default 1e-4).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     y_step: Option<SExpr>,
     /// Creep-force law (default kalker_linear).
     #[serde(default)]
@@ -533,7 +532,7 @@ struct RawElement {
     creep: Option<YSpanned<String>>,
     /// Friction coefficient μ (needed by the saturated laws; default 0.4 for the Nadal limit otherwise).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     friction: Option<SExpr>,
     /// Normal contact: `elastic` (Hertz from the penetration; z and roll of the wheelset free, the default) or `track` (z prescribed by the track).
     #[serde(default)]
@@ -541,19 +540,19 @@ struct RawElement {
     normal: Option<YSpanned<String>>,
     /// Young's modulus [Pa] (default steel: 2.1e11 with Poisson 0.3).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     young: Option<SExpr>,
     /// Poisson's ratio (default 0.3).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     poisson: Option<SExpr>,
     /// Shear modulus [Pa] (with `poisson`, instead of `young`).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     shear: Option<SExpr>,
     /// Stop the run when Y/Q exceeds this limit: `nadal` (the default, from the flange angle and μ), a number, or `none`.
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     derailment: Option<SExpr>,
     /// Stop the run when a wheel lifts off (default true).
     #[serde(default)]
@@ -561,11 +560,11 @@ struct RawElement {
     stop_on_lift_off: Option<YSpanned<bool>>,
     /// Damping of the elastic normal contact along the contact normal [N s/m] (default 0).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     normal_damping: Option<SExpr>,
     /// Factor on the creepages passed to the creep law (default 1).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     creep_scale: Option<SExpr>,
 }
 
@@ -588,15 +587,15 @@ struct RawTrack {
     spectrum_table: Option<YSpanned<String>>,
     /// Seed of the synthetic realisation, a non-negative integer (default 1).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     seed: Option<SExpr>,
     /// Length of the synthetic track [m] (required with a spectrum).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     length: Option<SExpr>,
     /// Sample spacing of the synthetic track [m] (default 0.25).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     dx: Option<SExpr>,
     /// Wavelength band [shortest, longest] kept in the synthesis [m] (default: the whole spectrum).
     #[serde(default)]
@@ -604,19 +603,19 @@ struct RawTrack {
     band: Option<SVec2>,
     /// Distance along the track of the model origin at t = 0 [m] (default 0).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     start: Option<SExpr>,
     /// Length over which the irregularity fades in and out at the ends of the track data [m] (default 20).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     taper: Option<SExpr>,
     /// Length ahead of the leading wheelset over which the irregularities fade in [m] (default 50; 0: start on the irregular track).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     run_in: Option<SExpr>,
     /// Half the contact-point base that turns cross level into a roll angle [m] (default 0.75).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     half_base: Option<SExpr>,
 }
 
@@ -629,7 +628,7 @@ type SVec2 = YSpanned<Vec<SExpr>>;
 struct RawTemplate {
     /// Parameters of the template with their default values; an instance may override them.
     #[serde(default)]
-    #[schemars(with = "Ordered<RawExpr>")]
+    #[schemars(with = "Ordered<schema::Expression>")]
     parameters: Ordered<SExpr>,
     /// Bodies of the template, named `<instance>.<body>` once placed.
     #[serde(default)]
@@ -662,7 +661,7 @@ struct RawInstance {
     offset: Option<SVec3>,
     /// Overrides of the template's parameters.
     #[serde(default)]
-    #[schemars(with = "Ordered<RawExpr>")]
+    #[schemars(with = "Ordered<schema::Expression>")]
     parameters: Ordered<SExpr>,
 }
 
@@ -708,11 +707,11 @@ struct RawOutput {
 struct RawSimulation {
     /// Simulated time [s] (default 10).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     duration: Option<SExpr>,
     /// Rows written per second [Hz] (default 100).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     output_rate: Option<SExpr>,
     /// Integration method (default bdf).
     #[serde(default)]
@@ -720,20 +719,123 @@ struct RawSimulation {
     integrator: Option<YSpanned<String>>,
     /// Relative tolerance (default 1e-6).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     rtol: Option<SExpr>,
     /// Absolute tolerance (default 1e-9).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     atol: Option<SExpr>,
     /// Largest step [s] (default: no limit).
     #[serde(default)]
-    #[schemars(with = "Option<RawExpr>")]
+    #[schemars(with = "Option<schema::Expression>")]
     max_step: Option<SExpr>,
     /// Start state: `equilibrium` (static equilibrium at t = 0, the default) or `nominal`.
     #[serde(default)]
     #[schemars(with = "Option<schema::StartKind>")]
     start: Option<YSpanned<String>>,
+}
+
+// ---------------------------------------------------------------- JSON Schema
+
+/// The JSON Schema (draft 2020-12) of a YAML model file.
+pub fn schema() -> serde_json::Value {
+    let generator = schemars::generate::SchemaSettings::draft2020_12().into_generator();
+    let mut root = generator.into_root_schema_for::<RawModel>();
+    root.insert("title".into(), "Railway vehicle model (YAML)".into());
+    root.to_value()
+}
+
+/// The schema as `engine schema` prints it and `docs/model.schema.json` holds it: pretty JSON
+/// with a final newline.
+pub fn schema_text() -> String {
+    let mut text = serde_json::to_string_pretty(&schema()).expect("a schema serialises");
+    text.push('\n');
+    text
+}
+
+impl<V: JsonSchema> JsonSchema for Ordered<V> {
+    fn inline_schema() -> bool {
+        true
+    }
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        format!("Map_of_{}", V::schema_name()).into()
+    }
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "type": "object",
+            "additionalProperties": generator.subschema_for::<V>()
+        })
+    }
+}
+
+impl JsonSchema for RawInertia {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Inertia".into()
+    }
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let e = generator.subschema_for::<schema::Expression>();
+        schemars::json_schema!({
+            "description": "Principal moments [Ixx, Iyy, Izz] or a tensor {xx, yy, zz, xy, xz, yz} (products of inertia default to 0) [kg m²].",
+            "oneOf": [
+                {"type": "array", "items": e, "minItems": 3, "maxItems": 3},
+                {
+                    "type": "object",
+                    "properties": {"xx": e, "yy": e, "zz": e, "xy": e, "xz": e, "yz": e},
+                    "required": ["xx", "yy", "zz"],
+                    "additionalProperties": false
+                }
+            ]
+        })
+    }
+}
+
+impl JsonSchema for RawAttach {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Attachment".into()
+    }
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let at = generator.subschema_for::<schema::Vec3>();
+        let text = generator.subschema_for::<schema::Text>();
+        schemars::json_schema!({
+            "description": "A body name (the element acts at its centre of gravity) or {body, at: [x, y, z]} with the point in body coordinates [m]; `ground` is the track frame.",
+            "oneOf": [
+                text,
+                {
+                    "type": "object",
+                    "properties": {"body": text, "at": at},
+                    "required": ["body"],
+                    "additionalProperties": false
+                }
+            ]
+        })
+    }
+}
+
+impl JsonSchema for RawDirection {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Direction".into()
+    }
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let v = generator.subschema_for::<schema::Vec3>();
+        schemars::json_schema!({
+            "description": "An axis of the track frame (x, y, z) or a vector [ux, uy, uz].",
+            "oneOf": [{"type": "string", "enum": ["x", "y", "z"]}, v]
+        })
+    }
+}
+
+impl JsonSchema for RawScalarOrVec {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "ScalarOrVector3".into()
+    }
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        let e = generator.subschema_for::<schema::Expression>();
+        let v = generator.subschema_for::<schema::Vec3>();
+        schemars::json_schema!({
+            "description": "A single value or three values [x, y, z] (which one depends on the element type).",
+            "anyOf": [e, v]
+        })
+    }
 }
 
 // ---------------------------------------------------------------- conversion

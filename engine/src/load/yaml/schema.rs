@@ -1,38 +1,25 @@
 //! The JSON Schema of the YAML model file (`engine schema`, `docs/model.schema.json`).
 //!
 //! The schema is derived from the loader's raw structs (`#[derive(JsonSchema)]` beside
-//! `Deserialize`, doc comments as descriptions). The types the loader reads with a visitor of
-//! its own (numbers or expressions, attachments, directions, inertia, ordered maps) have their
-//! schemas written here by hand, and three transforms add what a struct cannot say: which keys
-//! each element type takes, and the alternative forms of an output and of a track.
+//! `Deserialize`, doc comments as descriptions). This module holds the building blocks that do
+//! not need the loader's types: schema-only markers for values the loader reads with visitors
+//! of its own (expressions, texts, vectors, coordinate names), and three transforms that add
+//! what a struct cannot say: which keys each element type takes, and the alternative forms of
+//! an output and of a track. The hand-written schemas of the loader's own visitor types are
+//! beside those types, in the parent module.
 
 use std::borrow::Cow;
 
 use schemars::{JsonSchema, Schema, SchemaGenerator, json_schema};
 use serde_json::{Map, Value};
 
-use super::{Ordered, RawAttach, RawDirection, RawExpr, RawInertia, RawModel, RawScalarOrVec};
-
 /// The coordinate names the loader accepts (`Coord::parse`).
-const COORDS: [&str; 9] = ["x", "y", "z", "roll", "pitch", "yaw", "phi", "theta", "psi"];
+pub(super) const COORDS: [&str; 9] = ["x", "y", "z", "roll", "pitch", "yaw", "phi", "theta", "psi"];
 
-/// The JSON Schema (draft 2020-12) of a YAML model file.
-pub fn schema() -> Value {
-    let generator = schemars::generate::SchemaSettings::draft2020_12().into_generator();
-    let mut root = generator.into_root_schema_for::<RawModel>();
-    root.insert("title".into(), "Railway vehicle model (YAML)".into());
-    root.to_value()
-}
+/// A number or an expression (schema only; the loader reads it as `RawExpr`).
+pub(super) struct Expression;
 
-/// The schema as `engine schema` prints it and `docs/model.schema.json` holds it: pretty JSON
-/// with sorted keys and a final newline.
-pub fn schema_text() -> String {
-    let mut text = serde_json::to_string_pretty(&schema()).expect("a schema serialises");
-    text.push('\n');
-    text
-}
-
-impl JsonSchema for RawExpr {
+impl JsonSchema for Expression {
     fn schema_name() -> Cow<'static, str> {
         "Expression".into()
     }
@@ -40,21 +27,6 @@ impl JsonSchema for RawExpr {
         json_schema!({
             "description": "A number or an expression of the parameters in scope (operators + - * / ^, comparisons, functions such as sin, sqrt, min, max, clamp, if).",
             "type": ["number", "string"]
-        })
-    }
-}
-
-impl<V: JsonSchema> JsonSchema for Ordered<V> {
-    fn inline_schema() -> bool {
-        true
-    }
-    fn schema_name() -> Cow<'static, str> {
-        format!("Map_of_{}", V::schema_name()).into()
-    }
-    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
-        json_schema!({
-            "type": "object",
-            "additionalProperties": generator.subschema_for::<V>()
         })
     }
 }
@@ -86,7 +58,7 @@ impl JsonSchema for Vec3 {
         json_schema!({
             "description": "Three values [x, y, z], each a number or an expression.",
             "type": "array",
-            "items": generator.subschema_for::<RawExpr>(),
+            "items": generator.subschema_for::<Expression>(),
             "minItems": 3,
             "maxItems": 3
         })
@@ -104,7 +76,7 @@ impl JsonSchema for Vec2 {
         json_schema!({
             "description": "Two values [a, b], each a number or an expression.",
             "type": "array",
-            "items": generator.subschema_for::<RawExpr>(),
+            "items": generator.subschema_for::<Expression>(),
             "minItems": 2,
             "maxItems": 2
         })
@@ -159,7 +131,7 @@ impl JsonSchema for Prescribed {
         json_schema!({
             "type": "object",
             "propertyNames": {"enum": COORDS},
-            "additionalProperties": generator.subschema_for::<RawExpr>()
+            "additionalProperties": generator.subschema_for::<Expression>()
         })
     }
 }
@@ -178,77 +150,7 @@ impl JsonSchema for Initial {
         json_schema!({
             "type": "object",
             "propertyNames": {"pattern": format!("^.+\\.({})$", COORDS.join("|"))},
-            "additionalProperties": generator.subschema_for::<RawExpr>()
-        })
-    }
-}
-
-impl JsonSchema for RawInertia {
-    fn schema_name() -> Cow<'static, str> {
-        "Inertia".into()
-    }
-    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
-        let e = generator.subschema_for::<RawExpr>();
-        json_schema!({
-            "description": "Principal moments [Ixx, Iyy, Izz] or a tensor {xx, yy, zz, xy, xz, yz} (products of inertia default to 0) [kg m²].",
-            "oneOf": [
-                {"type": "array", "items": e, "minItems": 3, "maxItems": 3},
-                {
-                    "type": "object",
-                    "properties": {"xx": e, "yy": e, "zz": e, "xy": e, "xz": e, "yz": e},
-                    "required": ["xx", "yy", "zz"],
-                    "additionalProperties": false
-                }
-            ]
-        })
-    }
-}
-
-impl JsonSchema for RawAttach {
-    fn schema_name() -> Cow<'static, str> {
-        "Attachment".into()
-    }
-    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
-        let at = generator.subschema_for::<Vec3>();
-        let text = generator.subschema_for::<Text>();
-        json_schema!({
-            "description": "A body name (the element acts at its centre of gravity) or {body, at: [x, y, z]} with the point in body coordinates [m]; `ground` is the track frame.",
-            "oneOf": [
-                text,
-                {
-                    "type": "object",
-                    "properties": {"body": text, "at": at},
-                    "required": ["body"],
-                    "additionalProperties": false
-                }
-            ]
-        })
-    }
-}
-
-impl JsonSchema for RawDirection {
-    fn schema_name() -> Cow<'static, str> {
-        "Direction".into()
-    }
-    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
-        let v = generator.subschema_for::<Vec3>();
-        json_schema!({
-            "description": "An axis of the track frame (x, y, z) or a vector [ux, uy, uz].",
-            "oneOf": [{"type": "string", "enum": ["x", "y", "z"]}, v]
-        })
-    }
-}
-
-impl JsonSchema for RawScalarOrVec {
-    fn schema_name() -> Cow<'static, str> {
-        "ScalarOrVector3".into()
-    }
-    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
-        let e = generator.subschema_for::<RawExpr>();
-        let v = generator.subschema_for::<Vec3>();
-        json_schema!({
-            "description": "A single value or three values [x, y, z] (which one depends on the element type).",
-            "anyOf": [e, v]
+            "additionalProperties": generator.subschema_for::<Expression>()
         })
     }
 }
