@@ -213,3 +213,132 @@ fn structurally_wrong_models_are_refused_by_both() {
         );
     }
 }
+
+/// One structural change of a model: where it is (JSON pointer of the node changed: the
+/// mapping whose key is deleted or misspelt, or the value replaced), the key it touches and
+/// the changed model.
+struct Mutant {
+    at: String,
+    key: String,
+    what: &'static str,
+    model: Value,
+}
+
+/// Every single-step structural change of `v`: each key deleted and misspelt, each scalar
+/// replaced by a list, a mapping, a boolean and a number, each list lengthened and
+/// shortened. In the analysis section, texts are not replaced by booleans or numbers (see
+/// `loader_and_schema_agree_on_every_structural_change`).
+fn mutants(root: &Value) -> Vec<Mutant> {
+    fn walk(root: &Value, at: &str, key: &str, v: &Value, out: &mut Vec<Mutant>) {
+        let mut push = |what, key: &str, f: &dyn Fn(&mut Value)| {
+            let mut m = root.clone();
+            f(m.pointer_mut(at).expect("the node exists"));
+            out.push(Mutant {
+                at: at.to_string(),
+                key: key.to_string(),
+                what,
+                model: m,
+            });
+        };
+        match v {
+            Value::Object(map) => {
+                for k in map.keys() {
+                    let k2 = k.clone();
+                    push("key deleted", k, &|n| {
+                        n.as_object_mut().unwrap().remove(&k2);
+                    });
+                    let k3 = k.clone();
+                    push("key misspelt", k, &|n| {
+                        let o = n.as_object_mut().unwrap();
+                        let x = o.remove(&k3).unwrap();
+                        o.insert(format!("{k3}_x"), x);
+                    });
+                }
+                for (k, x) in map {
+                    let p = format!("{at}/{}", k.replace('~', "~0").replace('/', "~1"));
+                    walk(root, &p, k, x, out);
+                }
+            }
+            Value::Array(items) => {
+                if let Some(first) = items.first().cloned() {
+                    push("list lengthened", key, &|n| {
+                        n.as_array_mut().unwrap().push(first.clone())
+                    });
+                    push("list shortened", key, &|n| {
+                        n.as_array_mut().unwrap().pop();
+                    });
+                }
+                for (i, x) in items.iter().enumerate() {
+                    walk(root, &format!("{at}/{i}"), key, x, out);
+                }
+            }
+            scalar => {
+                let text_in_analysis = at.starts_with("/analysis") && scalar.is_string();
+                push("scalar to list", key, &|n| *n = serde_json::json!([1]));
+                push("scalar to mapping", key, &|n| {
+                    *n = serde_json::json!({"a": 1})
+                });
+                if !text_in_analysis {
+                    push("scalar to boolean", key, &|n| *n = Value::Bool(true));
+                    push("scalar to number", key, &|n| *n = serde_json::json!(1.5));
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(root, "", "", root, &mut out);
+    out
+}
+
+/// Every single structural change of every shipped model is refused by the schema exactly when
+/// the loader refuses it (`engine::load::yaml::parse`, the YAML text being the JSON of the
+/// changed model, which is YAML too), with three exceptions, where the schema also makes a
+/// check the loader makes only when it compiles the model: the names of a creep law
+/// (`creep`) and of a normal contact (`normal`), and the `length` of a synthetic track.
+/// The analysis section is read by serde into its settings types, which take a YAML number
+/// or boolean for a text, while the schema asks for a string there: that replacement is not
+/// made.
+#[test]
+fn loader_and_schema_agree_on_every_structural_change() {
+    let v = Validator::new();
+    let mut disagreements = Vec::new();
+    let mut count = 0;
+    for m in shipped_models() {
+        let base = yaml_to_json(&std::fs::read_to_string(&m).unwrap());
+        for mutant in mutants(&base) {
+            count += 1;
+            let text = serde_json::to_string_pretty(&mutant.model).unwrap();
+            let src = engine::diag::SourceFile::new(m.clone(), text);
+            let loader = engine::load::yaml::parse(&src);
+            let schema = v.check(&mutant.model);
+            let compile_level = matches!(mutant.key.as_str(), "creep" | "normal")
+                || (mutant.at == "/track" && mutant.key == "length");
+            match (&loader, &schema) {
+                (Ok(_), Ok(())) | (Err(_), Err(_)) => {}
+                (Ok(_), Err(_)) if compile_level => {}
+                (Ok(_), Err(e)) => disagreements.push(format!(
+                    "{}: {} at '{}' ({}): the loader accepts, the schema refuses: {}",
+                    m.display(),
+                    mutant.what,
+                    mutant.at,
+                    mutant.key,
+                    e.lines().next().unwrap_or("")
+                )),
+                (Err(e), Ok(())) => disagreements.push(format!(
+                    "{}: {} at '{}' ({}): the schema accepts, the loader refuses: {e}",
+                    m.display(),
+                    mutant.what,
+                    mutant.at,
+                    mutant.key
+                )),
+            }
+        }
+    }
+    assert!(count > 5000, "{count} changes");
+    assert!(
+        disagreements.is_empty(),
+        "{} of {count} changes:\n{}",
+        disagreements.len(),
+        disagreements.join("\n")
+    );
+}

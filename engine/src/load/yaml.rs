@@ -799,7 +799,7 @@ impl JsonSchema for RawAttach {
         schemars::json_schema!({
             "description": "A body name (the element acts at its centre of gravity) or {body, at: [x, y, z]} with the point in body coordinates [m]; `ground` is the track frame.",
             "oneOf": [
-                text,
+                {"type": "string"},
                 {
                     "type": "object",
                     "properties": {"body": text, "at": at},
