@@ -17,6 +17,7 @@
 //! - a value the schema enumerates (coordinates, quantities, creep laws, normal contacts,
 //!   starts, element types, Welch windows and detrending, W_b variants) is not written in
 //!   backticks anywhere in the reference;
+//! - a YAML example of the reference is not valid by the schema or not read by the loader;
 //! - a function of the expression language (`engine::expr::lower::FUNCTIONS`) is not written
 //!   as `` `name(`` …, a reserved name (`engine::compile::scope::RESERVED`) or an integrator
 //!   (`solvers::Method::NAMES`) is not written in backticks.
@@ -252,4 +253,52 @@ fn the_reference_names_every_enumerated_value_function_and_integrator() {
         "docs/model-reference.md does not name: {}",
         missing.join(", ")
     );
+}
+
+/// Every YAML example of the reference is valid by the schema and read by the loader: a whole
+/// model, a fragment of one (top-level keys, to which a `name` is added), or a list of
+/// elements.
+#[test]
+fn the_reference_examples_are_valid_by_the_schema() {
+    let mut schemas = boon::Schemas::new();
+    let mut compiler = boon::Compiler::new();
+    compiler
+        .add_resource("urn:engine:model.schema.json", engine::load::yaml::schema())
+        .unwrap();
+    let index = compiler
+        .compile("urn:engine:model.schema.json", &mut schemas)
+        .unwrap();
+    let text = reference();
+    let options = serde_saphyr::Options {
+        strict_booleans: true,
+        ..serde_saphyr::Options::default()
+    };
+    let mut blocks = 0;
+    let mut lines = text.lines();
+    while let Some(line) = lines.next() {
+        if line.trim() != "```yaml" {
+            continue;
+        }
+        let block: Vec<&str> = lines.by_ref().take_while(|l| l.trim() != "```").collect();
+        let block = block.join("\n");
+        let value: Value = serde_saphyr::from_str_with_options(&block, options.clone())
+            .unwrap_or_else(|e| panic!("example does not read as YAML: {e}\n{block}"));
+        let model = match value {
+            Value::Array(elements) => serde_json::json!({"name": "example", "elements": elements}),
+            Value::Object(mut m) => {
+                m.entry("name").or_insert_with(|| "example".into());
+                Value::Object(m)
+            }
+            other => panic!("example is neither a model nor a list: {other}\n{block}"),
+        };
+        if let Err(e) = schemas.validate(&model, index) {
+            panic!("example is not valid by the schema: {e:#}\n{block}");
+        }
+        let src = engine::diag::SourceFile::new("example.yaml", model.to_string());
+        if let Err(e) = engine::load::yaml::parse(&src) {
+            panic!("the loader refuses the example: {e}\n{block}");
+        }
+        blocks += 1;
+    }
+    assert!(blocks >= 10, "{blocks} examples");
 }
