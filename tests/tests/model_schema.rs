@@ -262,7 +262,7 @@ fn mutants(root: &Value) -> Vec<Mutant> {
             Value::Array(items) => {
                 if let Some(first) = items.first().cloned() {
                     push("list lengthened", key, &|n| {
-                        n.as_array_mut().unwrap().push(first.clone())
+                        n.as_array_mut().unwrap().push(first.clone());
                     });
                     push("list shortened", key, &|n| {
                         n.as_array_mut().unwrap().pop();
@@ -276,7 +276,7 @@ fn mutants(root: &Value) -> Vec<Mutant> {
                 let text_in_analysis = at.starts_with("/analysis") && scalar.is_string();
                 push("scalar to list", key, &|n| *n = serde_json::json!([1]));
                 push("scalar to mapping", key, &|n| {
-                    *n = serde_json::json!({"a": 1})
+                    *n = serde_json::json!({"a": 1});
                 });
                 if !text_in_analysis {
                     push("scalar to boolean", key, &|n| *n = Value::Bool(true));
