@@ -12,8 +12,10 @@
 //!   schema does not have, or a section has two tables;
 //! - a table lacks a key the loader accepts in that section, or names a key it does not accept;
 //! - a key whose schema carries a default (the analysis settings, whose defaults come from
-//!   `AnalysisConfig::default()` and the settings types beside it) has a row that does not
-//!   show that default (a number as Rust prints it, a text in backticks);
+//!   `AnalysisConfig::default()` and the settings types beside it; gravity, speed and the
+//!   simulation settings, checked against the compiler in `model_schema.rs`) has a row that
+//!   does not show that default (a number as Rust prints it, plain or with an exponent, a
+//!   text in backticks);
 //! - a value the schema enumerates (coordinates, quantities, creep laws, normal contacts,
 //!   starts, element types, Welch windows and detrending, W_b variants) is not written in
 //!   backticks anywhere in the reference;
@@ -138,12 +140,16 @@ fn reference_sections(text: &str) -> Result<BTreeMap<String, BTreeMap<String, St
     Ok(out)
 }
 
-/// A default as the reference writes it.
-fn default_text(v: &Value) -> Option<String> {
+/// A default as the reference may write it: a number in plain or exponent notation
+/// (`10`, `1e-6`), a text in backticks.
+fn default_texts(v: &Value) -> Vec<String> {
     match v {
-        Value::Number(n) => Some(format!("{}", n.as_f64()?)),
-        Value::String(s) => Some(format!("`{s}`")),
-        _ => None,
+        Value::Number(n) => n
+            .as_f64()
+            .map(|x| vec![format!("{x}"), format!("{x:e}")])
+            .unwrap_or_default(),
+        Value::String(s) => vec![format!("`{s}`")],
+        _ => Vec::new(),
     }
 }
 
@@ -189,11 +195,11 @@ fn the_reference_describes_every_key_the_loader_accepts_and_no_other() {
             match rows.get(key) {
                 None => problems.push(format!("'{section}' does not describe the key '{key}'")),
                 Some(row) => {
-                    if let Some(d) = prop.get("default").and_then(default_text)
-                        && !row.contains(&d)
-                    {
+                    let defaults = prop.get("default").map(default_texts).unwrap_or_default();
+                    if !defaults.is_empty() && !defaults.iter().any(|d| row.contains(d)) {
                         problems.push(format!(
-                            "'{section}.{key}': the row does not give the default {d}: {row}"
+                            "'{section}.{key}': the row does not give the default {}: {row}",
+                            defaults[0]
                         ));
                     }
                 }

@@ -342,3 +342,43 @@ fn loader_and_schema_agree_on_every_structural_change() {
         disagreements.join("\n")
     );
 }
+
+/// The defaults the schema gives for gravity, speed and the simulation settings are those the
+/// compiler applies when the keys are left out.
+#[test]
+fn schema_defaults_are_the_compilers() {
+    let schema = engine::load::yaml::schema();
+    let default = |def: &str, key: &str| -> Value {
+        let node = if def.is_empty() {
+            &schema
+        } else {
+            &schema["$defs"][def]
+        };
+        node["properties"][key]["default"].clone()
+    };
+    let number = |def: &str, key: &str| {
+        default(def, key)
+            .as_f64()
+            .unwrap_or_else(|| panic!("{def}.{key} has a numeric default"))
+    };
+    let text = "name: m\nbodies:\n  - {name: b, mass: 1, free: [z]}\nelements:\n  - {name: s, type: spring_damper, from: ground, to: b, stiffness: [0, 0, 1000]}\n";
+    let spec = engine::load::yaml::parse(&engine::diag::SourceFile::new("m.yaml", text.into()))
+        .expect("the model reads");
+    let model = engine::compile::compile(&spec).expect("the model compiles");
+    assert_eq!(model.gravity, number("", "gravity"));
+    assert_eq!(model.speed, number("", "speed"));
+    let s = &model.settings;
+    assert_eq!(s.duration, number("Simulation", "duration"));
+    assert_eq!(s.output_rate, number("Simulation", "output_rate"));
+    assert_eq!(s.rtol, number("Simulation", "rtol"));
+    assert_eq!(s.atol, number("Simulation", "atol"));
+    assert_eq!(
+        default("Simulation", "integrator"),
+        Value::from(s.method.name())
+    );
+    let start = match s.start {
+        engine::spec::StartKind::Equilibrium => "equilibrium",
+        engine::spec::StartKind::Nominal => "nominal",
+    };
+    assert_eq!(default("Simulation", "start"), Value::from(start));
+}

@@ -141,10 +141,12 @@ struct RawModel {
     parameters: Ordered<SExpr>,
     /// Gravitational acceleration along −z of the track frame [m/s²] (default 9.80665).
     #[serde(default)]
+    #[schemars(extend("default" = 9.80665))]
     #[schemars(with = "Option<schema::Expression>")]
     gravity: Option<SExpr>,
     /// Running speed V along the track [m/s] (default 0); expressions may use it as `speed`.
     #[serde(default)]
+    #[schemars(extend("default" = 0))]
     #[schemars(with = "Option<schema::Expression>")]
     speed: Option<SExpr>,
     /// The rigid bodies of the model.
@@ -707,22 +709,27 @@ struct RawOutput {
 struct RawSimulation {
     /// Simulated time [s] (default 10).
     #[serde(default)]
+    #[schemars(extend("default" = 10))]
     #[schemars(with = "Option<schema::Expression>")]
     duration: Option<SExpr>,
     /// Rows written per second [Hz] (default 100).
     #[serde(default)]
+    #[schemars(extend("default" = 100))]
     #[schemars(with = "Option<schema::Expression>")]
     output_rate: Option<SExpr>,
     /// Integration method (default bdf).
     #[serde(default)]
+    #[schemars(extend("default" = "bdf"))]
     #[schemars(with = "Option<schema::Text>")]
     integrator: Option<YSpanned<String>>,
     /// Relative tolerance (default 1e-6).
     #[serde(default)]
+    #[schemars(extend("default" = 1e-6))]
     #[schemars(with = "Option<schema::Expression>")]
     rtol: Option<SExpr>,
     /// Absolute tolerance (default 1e-9).
     #[serde(default)]
+    #[schemars(extend("default" = 1e-9))]
     #[schemars(with = "Option<schema::Expression>")]
     atol: Option<SExpr>,
     /// Largest step [s] (default: no limit).
@@ -731,6 +738,7 @@ struct RawSimulation {
     max_step: Option<SExpr>,
     /// Start state: `equilibrium` (static equilibrium at t = 0, the default) or `nominal`.
     #[serde(default)]
+    #[schemars(extend("default" = "equilibrium"))]
     #[schemars(with = "Option<schema::StartKind>")]
     start: Option<YSpanned<String>>,
 }
