@@ -25,7 +25,9 @@ use serde::{Deserialize, Serialize};
 use crate::diag::Error;
 
 /// The taper applied to each segment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Window {
     /// Periodic Hann window w[n] = 0.5 (1 − cos(2π n / N)), the usual choice for Welch.
@@ -54,9 +56,12 @@ impl Window {
 }
 
 /// What is removed from each segment before windowing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Detrend {
+    /// Nothing removed.
     None,
     /// Remove the segment mean.
     Mean,
@@ -67,14 +72,16 @@ pub enum Detrend {
 
 /// Welch settings. The defaults: Hann window, 10 s segments (Δf = 0.1 Hz), 50 % overlap,
 /// linear detrending of each segment.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct WelchConfig {
     /// Segment length [s]; shortened to the signal length if the signal is shorter.
     pub segment_s: f64,
     /// Overlap between segments as a fraction of the segment length, in [0, 1).
     pub overlap: f64,
+    /// The taper applied to each segment.
     pub window: Window,
+    /// What is removed from each segment before windowing.
     pub detrend: Detrend,
 }
 
