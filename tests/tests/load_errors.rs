@@ -275,6 +275,8 @@ fn yaml_cases() -> Vec<Case> {
         m("misspelt element type", r("type: spring_damper", "type: spring_dampr"), "model.yaml:9:21", "did you mean 'spring_damper'?"),
         m("unknown element type after a multi-byte name", r("{name: s, type: spring_damper", "{name: \"é×µ\", type: sprng"), "model.yaml:9:25", "unknown element type 'sprng'"),
         m("field of another element type", r("stiffness: [0, 0, k]", "stiffness: [0, 0, k], clearance: 0.1"), "model.yaml:9:79", "'clearance' is not a field of a spring_damper"),
+        m("wheel-rail field on a spring", r("stiffness: [0, 0, k]", "stiffness: [0, 0, k], creep_scale: 0.5"), "model.yaml:9:79", "'creep_scale' is not a field of a spring_damper"),
+        m("normal damping on a spring", r("stiffness: [0, 0, k]", "stiffness: [0, 0, k], normal_damping: 1e3"), "model.yaml:9:79", "'normal_damping' is not a field of a spring_damper"),
         m("unknown template", after("instances:\n  - {name: f, template: bogy}\n"), "model.yaml:11:25", "unknown template 'bogy'"),
         m("unknown output element", after("outputs:\n  - {element: q, quantity: force, direction: z}\n"), "model.yaml:11:15", "unknown element 'q'"),
         m("unknown output quantity", after("outputs:\n  - {body: a, quantity: jerk, direction: z}\n"), "model.yaml:11:25", "unknown quantity 'jerk'"),

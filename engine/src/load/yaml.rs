@@ -1245,6 +1245,14 @@ impl Ctx {
             ("creep", raw.creep.as_ref().map(|s| &s.referenced)),
             ("friction", raw.friction.as_ref().map(|s| &s.referenced)),
             ("normal", raw.normal.as_ref().map(|s| &s.referenced)),
+            (
+                "normal_damping",
+                raw.normal_damping.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "creep_scale",
+                raw.creep_scale.as_ref().map(|s| &s.referenced),
+            ),
             ("young", raw.young.as_ref().map(|s| &s.referenced)),
             ("poisson", raw.poisson.as_ref().map(|s| &s.referenced)),
             ("shear", raw.shear.as_ref().map(|s| &s.referenced)),
