@@ -349,28 +349,7 @@ impl From<Diagnostic> for Error {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// The known name closest to `name` by edit distance, if close enough to be a typo.
-pub fn closest<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
-    let d = |a: &str, b: &str| -> usize {
-        let b: Vec<char> = b.chars().collect();
-        let mut prev: Vec<usize> = (0..=b.len()).collect();
-        for (i, ca) in a.chars().enumerate() {
-            let mut cur = vec![i + 1; b.len() + 1];
-            for (j, cb) in b.iter().enumerate() {
-                cur[j + 1] = (prev[j] + usize::from(ca != *cb))
-                    .min(prev[j + 1] + 1)
-                    .min(cur[j] + 1);
-            }
-            prev = cur;
-        }
-        prev[b.len()]
-    };
-    known
-        .iter()
-        .map(|k| (d(name, k), *k))
-        .filter(|(dist, k)| *dist <= 2.max(k.len() / 4))
-        .min()
-        .map(|(_, k)| k)
-}
+pub use grammar::spelling::closest;
 
 /// A number as a message quotes it: as written for ordinary magnitudes, in exponent form for
 /// huge or tiny ones (`1e308` rather than 309 digits).

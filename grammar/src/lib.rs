@@ -6,6 +6,7 @@
 //! description language (`.vdl` model files) in [`vehicle`].
 
 pub mod expr;
+pub mod spelling;
 pub mod vehicle;
 
 pub use expr::{BinaryOp, CompareOp, Expr, ExprKind, ParseError, parse_expression};

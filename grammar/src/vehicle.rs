@@ -330,30 +330,9 @@ const ITEM_WORDS: &[&str] = &[
     "for",
 ];
 
-/// Levenshtein distance in characters.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
 /// The item word closest to `word`, if close enough to be a typo of it.
 fn closest_item_word(word: &str) -> Option<&'static str> {
-    ITEM_WORDS
-        .iter()
-        .map(|k| (edit_distance(word, k), *k))
-        .filter(|(d, k)| *d <= 2.max(k.len() / 4))
-        .min()
-        .map(|(_, k)| k)
+    crate::spelling::closest(word, ITEM_WORDS)
 }
 
 fn pest_error(text: &str, e: &pest::error::Error<Rule>) -> ParseError {
