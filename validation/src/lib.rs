@@ -18,6 +18,7 @@ pub mod cases;
 pub mod data;
 pub mod known;
 pub mod report;
+pub mod signals;
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};

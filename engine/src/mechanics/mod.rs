@@ -389,48 +389,36 @@ impl<'a> Assembly<'a> {
             [self.g.scale(h, v[5]), zero, self.g.scale(-h, v[3])]
         };
         // the spin's own axis takes nothing (the moment is normal to it; its bearings)
-        self.forces[id.index()][3].push(q[0]);
-        self.forces[id.index()][5].push(q[2]);
+        self.apply_torque(BodyRef::Body(id), q);
     }
 
     /// Apply force `f` (track-frame components) at body coordinates `r`.
     pub fn apply_force(&mut self, b: BodyRef, r: [f64; 3], f: [NodeId; 3]) {
         let BodyRef::Body(id) = b else { return };
+        for (k, fk) in f.into_iter().enumerate() {
+            self.forces[id.index()][k].push(fk);
+        }
         if self.kinematics == Kinematics::Exact {
             // the moment R r × f about the centre of gravity; on the angles by virtual work,
             // Gᵀ of the body's summed moments ([`Self::finish`])
             let rho = self.rotated(id, r);
             let moment = cross_nodes(self.g, rho, f);
-            let q = &mut self.forces[id.index()];
-            for k in 0..3 {
-                q[k].push(f[k]);
-            }
             for (k, mk) in moment.into_iter().enumerate() {
                 self.moments[id.index()][k].push(mk);
             }
-            return;
-        }
-        let m = {
+        } else {
             // moment r × f
-            [
+            let m = [
                 self.g.linear_combination(&[(r[1], f[2]), (-r[2], f[1])]),
                 self.g.linear_combination(&[(r[2], f[0]), (-r[0], f[2])]),
                 self.g.linear_combination(&[(r[0], f[1]), (-r[1], f[0])]),
-            ]
-        };
-        let bearing = self.bearing[id.index()];
-        let q = &mut self.forces[id.index()];
-        for k in 0..3 {
-            q[k].push(f[k]);
-            // the moment about a spinning axle goes to the bearing, not to the spin
-            if !(bearing && k == 1) {
-                q[k + 3].push(m[k]);
-            }
+            ];
+            self.apply_torque(b, m);
         }
     }
 
-    /// Apply a moment `m` (track-frame components); a spinning body takes none about its
-    /// axle (its bearings do).
+    /// Apply generalised torques `m` to the angles (track-frame moments with first-order
+    /// rotations); a spinning body takes none about its axle (its bearings do).
     pub fn apply_torque(&mut self, b: BodyRef, m: [NodeId; 3]) {
         let BodyRef::Body(id) = b else { return };
         let bearing = self.bearing[id.index()];
@@ -474,12 +462,7 @@ impl<'a> Assembly<'a> {
             let per = std::mem::take(&mut self.moments[b]);
             let m: [NodeId; 3] = std::array::from_fn(|k| self.g.sum(&per[k]));
             let q = self.on_angles(id, m);
-            for (k, qk) in q.into_iter().enumerate() {
-                // the moment about a spinning axle goes to the bearing, not to the spin
-                if !(self.bearing[b] && k == 1) {
-                    self.forces[b][k + 3].push(qk);
-                }
-            }
+            self.apply_torque(BodyRef::Body(id), q);
         }
         let g = self.g;
         let q = self

@@ -240,7 +240,7 @@ fn quarter_car_log_decrement() -> Result<Outcome, Error> {
 }
 
 /// Angular frequencies of a 2-DOF system diag(m1, m2), [[k11, k12], [k12, k22]].
-fn two_dof(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {
+pub(crate) fn two_dof(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {
     let a = m1 * m2;
     let b = -(k11 * m2 + k22 * m1);
     let c = k11 * k22 - k12 * k12;
@@ -330,7 +330,6 @@ fn quarter_car_energy() -> Result<Outcome, Error> {
     spec.gravity = Some(engine::spec::ExprSrc::synthetic("0"));
     let m = engine::compile::compile(&spec)?;
     let zs = dof(&m, "sprung.z")?;
-    let mut data = m.data();
     let period = 2.0 * PI / quarter_car_modes()[0].0;
     let mut y0 = vec![0.0; m.nstates()];
     y0[zs] = 0.01;
@@ -343,14 +342,7 @@ fn quarter_car_energy() -> Result<Outcome, Error> {
         ..Settings::default()
     };
     let s = sample(&m, &y0, &times, Method::Bdf, &settings).map_err(numerical)?;
-    let energy: Vec<f64> = s
-        .states
-        .iter()
-        .map(|y| {
-            let [t, v, _] = m.eval_energy(&mut data, 0.0, y);
-            t + v
-        })
-        .collect();
+    let energy = crate::signals::total_energy(&m, &s.states);
     let worst = energy
         .iter()
         .map(|e| ((e - energy[0]) / energy[0]).abs())

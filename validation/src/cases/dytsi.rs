@@ -49,6 +49,7 @@ use engine::diag::Error;
 
 use crate::case::{Case, Check, Outcome, Tolerance};
 use crate::data::{TextTable, data_path, repo_path};
+use crate::signals::zero_crossings;
 
 /// DYTSI's Cooperrider masses (CooperriderOrthogonalModel.cpp): car body, frame, wheelset [kg].
 const MASSES: [f64; 3] = [44388.0, 2918.9, 1022.0];
@@ -168,10 +169,8 @@ const BODIES: [&str; 7] = [
 /// The dominant frequency of a decaying oscillation about zero: its zero crossings from 1 s
 /// on, located by linear interpolation between samples [Hz].
 fn crossing_frequency(t: &[f64], x: &[f64]) -> f64 {
-    let crossings: Vec<f64> = (1..x.len())
-        .filter(|&k| t[k - 1] >= 1.0 && x[k - 1] * x[k] < 0.0)
-        .map(|k| t[k - 1] + (t[k] - t[k - 1]) * x[k - 1] / (x[k - 1] - x[k]))
-        .collect();
+    let from = t.iter().position(|&t| t >= 1.0).unwrap_or(t.len());
+    let crossings = zero_crossings(&t[from..], &x[from..]);
     match (crossings.first(), crossings.last()) {
         (Some(a), Some(b)) if crossings.len() > 2 => (crossings.len() - 1) as f64 / (2.0 * (b - a)),
         _ => f64::NAN,

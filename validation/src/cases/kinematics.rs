@@ -46,6 +46,7 @@ use solvers::{Method, Settings};
 
 use crate::case::{Case, Check, Outcome, Tolerance};
 use crate::data::repo_path;
+use crate::signals::{total_energy, zero_crossings};
 
 /// Standard gravity (3rd CGPM 1901), the engine's default; the models set no other.
 const G: f64 = 9.80665;
@@ -85,10 +86,7 @@ fn compile(rel: &str, set: &[(&str, &str)], kinematics: Kinematics) -> Result<Mo
 
 /// Natural frequencies [Hz] of M = diag(m1, m2), K = [[k11, k12], [k12, k22]], ascending.
 fn two_dof_hz(m1: f64, m2: f64, k11: f64, k12: f64, k22: f64) -> [f64; 2] {
-    let (a, b, c) = (m1 * m2, -(k11 * m2 + k22 * m1), k11 * k22 - k12 * k12);
-    let d = (b * b - 4.0 * a * c).sqrt();
-    let w2 = [(-b - d) / (2.0 * a), (-b + d) / (2.0 * a)];
-    w2.map(|w| w.sqrt() / (2.0 * PI))
+    super::core::two_dof(m1, m2, k11, k12, k22).map(|w| w / (2.0 * PI))
 }
 
 /// The engine's oscillatory natural frequencies [Hz], ascending, with their two largest
@@ -199,13 +197,7 @@ fn large_swing() -> Result<Outcome, Error> {
     let s = sample(&m, &y0, &times, Method::Bdf, &settings)
         .map_err(|f| numerical(format!("the large swing stopped: {f:?}")))?;
     let roll: Vec<f64> = s.states.iter().map(|y| y[iroll]).collect();
-    let crossings: Vec<f64> = (1..roll.len())
-        .filter(|&k| roll[k - 1] * roll[k] < 0.0)
-        .map(|k| {
-            let (t0, t1) = (s.times[k - 1], s.times[k]);
-            t0 + (t1 - t0) * roll[k - 1] / (roll[k - 1] - roll[k])
-        })
-        .collect();
+    let crossings = zero_crossings(&s.times, &roll);
     if crossings.len() < 4 {
         return Err(numerical(format!(
             "{} zero crossings in five periods",
@@ -214,15 +206,7 @@ fn large_swing() -> Result<Outcome, Error> {
     }
     let measured =
         2.0 * (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
-    let mut data = m.data();
-    let energy: Vec<f64> = s
-        .states
-        .iter()
-        .map(|y| {
-            let [t, v, _] = m.eval_energy(&mut data, 0.0, y);
-            t + v
-        })
-        .collect();
+    let energy = total_energy(&m, &s.states);
     let swing = M_BOB * G * L_PIVOT * (1.0 - theta0.cos());
     let drift = energy
         .iter()
