@@ -189,6 +189,15 @@ impl Model {
         self.dofs.len()
     }
 
+    /// What a linearisation at rest makes of elements that behave differently in motion
+    /// (dry friction is stuck at rest), one sentence per element, for the linear analyses.
+    pub fn linearisation_notes(&self) -> Vec<String> {
+        self.elements
+            .iter()
+            .filter_map(|e| e.element.linearisation_note())
+            .collect()
+    }
+
     /// Whether the model runs on a track with irregularities (a `track:` section).
     pub fn has_track(&self) -> bool {
         !self.track_tables.is_empty()

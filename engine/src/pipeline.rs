@@ -334,17 +334,23 @@ fn linear_modes_section(model: &Model, out_dir: &Path, modes_path: &mut Option<P
         Ok(lm)
     })();
     match modes {
-        Ok(lm) => format!(
-            "## Linear modes\n\nEigenvalues of the Jacobian at the static equilibrium at {:.1} \
+        Ok(lm) => {
+            format!(
+                "## Linear modes\n\nEigenvalues of the Jacobian at the static equilibrium at {:.1} \
              km/h{} (`engine stability` for a speed sweep and the critical speed; also `modes.csv`):\n\n{}\n",
-            model.speed * 3.6,
-            if lm.without_track {
-                ", on the ideal tangent track (the irregularities left out)"
-            } else {
-                ""
-            },
-            crate::analysis::report::modes_table(&lm.modes, 0.1, 4)
-        ),
+                model.speed * 3.6,
+                if lm.without_track {
+                    ", on the ideal tangent track (the irregularities left out)"
+                } else {
+                    ""
+                },
+                crate::analysis::report::modes_table(&lm.modes, 0.1, 4)
+            ) + &model
+                .linearisation_notes()
+                .iter()
+                .map(|n| format!("Note: {n}.\n\n"))
+                .collect::<String>()
+        }
         Err(e) => format!("## Linear modes\n\nNot computed: {e}\n\n"),
     }
 }

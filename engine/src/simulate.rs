@@ -133,14 +133,16 @@ fn newton(
     let n = model.ndof();
     let ns = model.nstates();
     let spin_rates = steady_spin_rates(model, held);
+    // internal states that rest leaves undetermined (stuck friction) stay at their start
+    let settles = |i: &usize| !model.internal[i - 2 * n].held_at_rest;
     let unknown: Vec<usize> = (0..n)
         .filter(|i| !held.contains(i))
         .map(|i| if spin_rates.contains(&i) { n + i } else { i })
-        .chain(2 * n..ns)
+        .chain((2 * n..ns).filter(settles))
         .collect();
     let rows: Vec<usize> = (n..2 * n)
         .filter(|r| !held.contains(&(r - n)))
-        .chain(2 * n..ns)
+        .chain((2 * n..ns).filter(settles))
         .collect();
     let nu = unknown.len();
     let mut y = start.to_vec();

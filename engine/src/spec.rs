@@ -168,6 +168,40 @@ pub const ELEMENT_TYPE_KEYS: &[(&str, &[&str])] = &[
         &["direction", "clearance", "table", "stiffness"],
     ),
     ("torsion", &["axis", "stiffness", "damping"]),
+    (
+        "friction",
+        &[
+            "direction",
+            "slip_force",
+            "friction",
+            "normal_direction",
+            "normal_stiffness",
+            "normal_preload",
+            "stick_stiffness",
+        ],
+    ),
+    (
+        "tabulated",
+        &[
+            "direction",
+            "force_deflection",
+            "unloading",
+            "force_velocity",
+            "stick_stiffness",
+        ],
+    ),
+    (
+        "air_spring",
+        &[
+            "direction",
+            "area_stiffness",
+            "bag_stiffness",
+            "reservoir_stiffness",
+            "orifice_damping",
+            "shear_stiffness",
+            "preload",
+        ],
+    ),
     ("force_law", &["direction", "force"]),
     (
         "wheel_rail",
@@ -250,9 +284,71 @@ pub enum ElementKindSpec {
         direction: DirectionSpec,
         force: ExprSrc,
     },
+    /// Dry friction along a direction (Dahl's law): a slip force, constant or proportional
+    /// to a normal load, reached through a stick stiffness.
+    Friction(Box<FrictionSpec>),
+    /// Springs and dampers from tables: force–deflection (with an unloading curve for
+    /// hysteresis) and force–velocity.
+    Tabulated(Box<TabulatedSpec>),
+    /// An air spring with a surge reservoir behind an orifice (Nishimura's model).
+    AirSpring(Box<AirSpringSpec>),
     /// Wheel–rail contact of a wheelset (the element's `to` body) on the track (`from` is the
     /// ground).
     WheelRail(Box<WheelRailSpec>),
+}
+
+/// A table of rows `[x, y]` with its location.
+pub type TableSpec = Spanned<Vec<[ExprSrc; 2]>>;
+
+/// A dry-friction element.
+#[derive(Debug, Clone)]
+pub struct FrictionSpec {
+    pub direction: DirectionSpec,
+    /// Constant part of the slip force [N] (default 0).
+    pub slip_force: Option<ExprSrc>,
+    /// Friction coefficient on the normal load (default 0).
+    pub friction: Option<ExprSrc>,
+    /// Direction of the deflection that sets the normal load (default: the sliding direction).
+    pub normal_direction: Option<DirectionSpec>,
+    /// Stiffness turning that deflection into normal load [N/m] (default 0).
+    pub normal_stiffness: Option<ExprSrc>,
+    /// Normal load at zero deflection [N] (default 0).
+    pub normal_preload: Option<ExprSrc>,
+    /// Pre-sliding stiffness [N/m].
+    pub stick_stiffness: ExprSrc,
+}
+
+/// A tabulated spring and damper.
+#[derive(Debug, Clone)]
+pub struct TabulatedSpec {
+    pub direction: DirectionSpec,
+    /// Rows [deflection m, tension force N]: the loading curve when `unloading` is given.
+    pub force_deflection: Option<TableSpec>,
+    /// Rows [deflection m, tension force N] followed while the deflection decreases.
+    pub unloading: Option<TableSpec>,
+    /// Rows [deflection rate m/s, tension force N].
+    pub force_velocity: Option<TableSpec>,
+    /// Transition stiffness between the loading and unloading curves [N/m].
+    pub stick_stiffness: Option<ExprSrc>,
+}
+
+/// An air spring.
+#[derive(Debug, Clone)]
+pub struct AirSpringSpec {
+    /// Axis (default z).
+    pub direction: Option<DirectionSpec>,
+    /// Area stiffness [N/m] (default 0; may be negative).
+    pub area_stiffness: Option<ExprSrc>,
+    /// Volume stiffness of the bag [N/m].
+    pub bag_stiffness: ExprSrc,
+    /// Volume stiffness of the reservoir [N/m] (none: no reservoir).
+    pub reservoir_stiffness: Option<ExprSrc>,
+    /// Orifice damping between bag and reservoir [N s/m].
+    pub orifice_damping: Option<ExprSrc>,
+    /// Shear stiffness across the axis [N/m] (default 0).
+    pub shear_stiffness: Option<ExprSrc>,
+    /// Force on the `to` body at zero deflection, track frame [N].
+    pub preload: Option<Vec3Src>,
 }
 
 /// A wheel–rail contact element: the contact geometry from profiles (or a precomputed table),
@@ -346,6 +442,9 @@ impl ElementKindSpec {
             ElementKindSpec::BumpStop { .. } => "bump_stop",
             ElementKindSpec::Torsion { .. } => "torsion",
             ElementKindSpec::ForceLaw { .. } => "force_law",
+            ElementKindSpec::Friction(_) => "friction",
+            ElementKindSpec::Tabulated(_) => "tabulated",
+            ElementKindSpec::AirSpring(_) => "air_spring",
             ElementKindSpec::WheelRail(_) => "wheel_rail",
         }
     }

@@ -163,6 +163,9 @@ pub fn run_study(o: &StudyOptions, say: &mut dyn FnMut(&str)) -> Result<PathBuf,
             "note: linearised on the ideal tangent track; the model's track irregularities are left out\n",
         );
     }
+    for n in model.linearisation_notes() {
+        say(&format!("warning: {n}\n"));
+    }
     let sweep = crate::stability::speed_scan(&linear_spec, &speeds, &opts)?;
     let header = [
         "speed [km/h]",

@@ -17,12 +17,14 @@ use crate::contact::table::{ContactTable, LateralGrid};
 use crate::diag::{Error, Location};
 use crate::expr::{Graph, lower, table::PiecewiseLinear};
 use crate::mechanics::elements::{
-    Attachment, BumpStop, ForceElement, ForceLaw, SeriesSpringDamper, SpringDamper, Torsion,
+    AirSpring, Attachment, BumpStop, ForceElement, ForceLaw, Friction, Hysteresis, NormalLoad,
+    Reservoir, SeriesSpringDamper, SpringDamper, Tabulated, Torsion,
 };
 use crate::mechanics::{BodyId, BodyRef};
 use crate::model::{Body, CoordKind};
 use crate::spec::{
-    AttachSpec, DirectionSpec, ElementKindSpec, ExprSrc, FrameSpec, Spanned, Vec3Src, WheelRailSpec,
+    AirSpringSpec, AttachSpec, DirectionSpec, ElementKindSpec, ExprSrc, FrameSpec, FrictionSpec,
+    Spanned, TableSpec, TabulatedSpec, Vec3Src, WheelRailSpec,
 };
 
 use super::flatten::FlatElement;
@@ -274,6 +276,9 @@ impl Ctx<'_> {
                 },
             }),
             ElementKindSpec::WheelRail(w) => self.wheel_rail(flat, w)?,
+            ElementKindSpec::Friction(fr) => self.friction(flat, from, to, fr)?,
+            ElementKindSpec::Tabulated(t) => self.tabulated(flat, from, to, t)?,
+            ElementKindSpec::AirSpring(a) => self.air_spring(flat, from, to, a)?,
             ElementKindSpec::ForceLaw { direction, force } => {
                 let builder = self.force_law(s, force)?;
                 Box::new(ForceLaw {
@@ -286,6 +291,319 @@ impl Ctx<'_> {
                 })
             }
         })
+    }
+
+    /// A piecewise-linear curve from table rows: at least two points, abscissae strictly
+    /// increasing, every value finite.
+    fn curve(
+        &self,
+        scope: ScopeId,
+        t: &TableSpec,
+        what: &str,
+        name: String,
+    ) -> Result<PiecewiseLinear, Error> {
+        let mut x = Vec::with_capacity(t.value.len());
+        let mut y = Vec::with_capacity(t.value.len());
+        for row in &t.value {
+            x.push(self.num(scope, &row[0])?);
+            y.push(self.num(scope, &row[1])?);
+        }
+        if x.len() < 2 {
+            return Err(Error::input(
+                t.loc.clone(),
+                format!(
+                    "the {what} table needs at least two rows (found {})",
+                    x.len()
+                ),
+            ));
+        }
+        for k in 1..x.len() {
+            if x[k] <= x[k - 1] {
+                return Err(Error::input(
+                    t.value[k][0].loc.clone(),
+                    format!(
+                        "the {what} table's first column must increase strictly ({} after {})",
+                        x[k],
+                        x[k - 1]
+                    ),
+                ));
+            }
+        }
+        Ok(PiecewiseLinear::new(name, x, y))
+    }
+
+    fn friction(
+        &self,
+        flat: &FlatElement,
+        from: Attachment,
+        to: Attachment,
+        fr: &FrictionSpec,
+    ) -> Result<Box<dyn ForceElement>, Error> {
+        let s = flat.scope;
+        let direction = self.direction(s, &fr.direction)?;
+        let slip_force = match &fr.slip_force {
+            Some(e) => self.nonneg(s, e, "the slip force")?,
+            None => 0.0,
+        };
+        let coefficient = match &fr.friction {
+            Some(e) => self.nonneg(s, e, "the friction coefficient")?,
+            None => 0.0,
+        };
+        let normal = if fr.normal_stiffness.is_some() || fr.normal_preload.is_some() {
+            if fr.friction.is_none() {
+                let at = fr
+                    .normal_stiffness
+                    .as_ref()
+                    .or(fr.normal_preload.as_ref())
+                    .expect("one of them is given");
+                return Err(Error::input(
+                    at.loc.clone(),
+                    format!(
+                        "friction '{}' has a normal load but no friction coefficient \
+                         ('friction: μ')",
+                        flat.name
+                    ),
+                ));
+            }
+            Some(NormalLoad {
+                direction: match &fr.normal_direction {
+                    Some(d) => self.direction(s, d)?,
+                    None => direction,
+                },
+                stiffness: self.scopes.eval_or(s, fr.normal_stiffness.as_ref(), 0.0)?,
+                preload: self.scopes.eval_or(s, fr.normal_preload.as_ref(), 0.0)?,
+            })
+        } else {
+            if let Some(d) = &fr.normal_direction {
+                let loc = match d {
+                    DirectionSpec::Axis(a) => a.loc.clone(),
+                    DirectionSpec::Vector(v) => v.loc.clone(),
+                };
+                return Err(Error::input(
+                    loc,
+                    "normal_direction needs a normal load ('normal_preload' or \
+                     'normal_stiffness')",
+                ));
+            }
+            None
+        };
+        let stick_stiffness = self.positive(
+            s,
+            &fr.stick_stiffness,
+            "the stick stiffness of a friction element",
+        )?;
+        let el = Friction {
+            name: flat.name.clone(),
+            from,
+            to,
+            direction,
+            slip_force,
+            coefficient,
+            normal,
+            stick_stiffness,
+        };
+        if el.nominal_slip_force() <= 0.0 {
+            return Err(Error::input(
+                flat.spec.loc.clone(),
+                format!(
+                    "friction '{}' has no slip force at its nominal position: give \
+                     'slip_force' or a positive 'normal_preload' with 'friction'",
+                    flat.name
+                ),
+            ));
+        }
+        Ok(Box::new(el))
+    }
+
+    fn tabulated(
+        &self,
+        flat: &FlatElement,
+        from: Attachment,
+        to: Attachment,
+        t: &TabulatedSpec,
+    ) -> Result<Box<dyn ForceElement>, Error> {
+        let s = flat.scope;
+        let name = &flat.name;
+        if t.force_deflection.is_none() && t.force_velocity.is_none() {
+            return Err(Error::input(
+                flat.spec.loc.clone(),
+                format!(
+                    "tabulated '{name}' needs a 'force_deflection' or a 'force_velocity' table"
+                ),
+            ));
+        }
+        let mut points = [0; 3];
+        let deflection = match &t.force_deflection {
+            None => None,
+            Some(tab) => {
+                let c = self.curve(
+                    s,
+                    tab,
+                    "force_deflection",
+                    format!("{name}.force_deflection"),
+                )?;
+                points[0] = tab.value.len();
+                Some(c)
+            }
+        };
+        let hysteresis = match (&t.unloading, &deflection) {
+            (None, _) => {
+                if let Some(k) = &t.stick_stiffness {
+                    return Err(Error::input(
+                        k.loc.clone(),
+                        "stick_stiffness is the transition between the loading and the \
+                         unloading curve: it needs an 'unloading' table",
+                    ));
+                }
+                None
+            }
+            (Some(tab), None) => {
+                return Err(Error::input(
+                    tab.loc.clone(),
+                    "an unloading curve needs its loading curve ('force_deflection')",
+                ));
+            }
+            (Some(tab), Some(up)) => {
+                let low = self.curve(s, tab, "unloading", format!("{name}.unloading"))?;
+                points[1] = tab.value.len();
+                let Some(k) = &t.stick_stiffness else {
+                    return Err(Error::input(
+                        tab.loc.clone(),
+                        format!(
+                            "tabulated '{name}' with an unloading curve needs \
+                             'stick_stiffness', the stiffness of the transition from one \
+                             curve to the other [N/m]"
+                        ),
+                    ));
+                };
+                let stick_stiffness = self.positive(s, k, "the stick stiffness")?;
+                // the loading curve must lie above the unloading curve at every breakpoint of
+                // both (between breakpoints both are linear, so that covers the range)
+                let mut min_half = f64::INFINITY;
+                for (x, at) in up.points().chain(low.points()).map(|(x, _)| x).zip(
+                    t.force_deflection
+                        .as_ref()
+                        .expect("given")
+                        .value
+                        .iter()
+                        .chain(tab.value.iter()),
+                ) {
+                    let half = 0.5 * (up.at(x) - low.at(x));
+                    if half <= 0.0 {
+                        return Err(Error::input(
+                            at[1].loc.clone(),
+                            format!(
+                                "the loading curve must lie above the unloading curve: at a \
+                                 deflection of {x} m they give {} N and {} N",
+                                up.at(x),
+                                low.at(x)
+                            ),
+                        ));
+                    }
+                    min_half = min_half.min(half);
+                }
+                Some(Hysteresis {
+                    unloading: Arc::new(low),
+                    stick_stiffness,
+                    min_half_width: min_half,
+                })
+            }
+        };
+        let velocity = match &t.force_velocity {
+            None => None,
+            Some(tab) => {
+                points[2] = tab.value.len();
+                Some(Arc::new(self.curve(
+                    s,
+                    tab,
+                    "force_velocity",
+                    format!("{name}.force_velocity"),
+                )?))
+            }
+        };
+        Ok(Box::new(Tabulated {
+            name: name.clone(),
+            from,
+            to,
+            direction: self.direction(s, &t.direction)?,
+            deflection: deflection.map(Arc::new),
+            hysteresis,
+            velocity,
+            points,
+        }))
+    }
+
+    fn air_spring(
+        &self,
+        flat: &FlatElement,
+        from: Attachment,
+        to: Attachment,
+        a: &AirSpringSpec,
+    ) -> Result<Box<dyn ForceElement>, Error> {
+        let s = flat.scope;
+        let direction = match &a.direction {
+            Some(d) => self.direction(s, d)?,
+            None => [0.0, 0.0, 1.0],
+        };
+        let bag_stiffness = self.positive(s, &a.bag_stiffness, "the bag stiffness")?;
+        let reservoir = match (&a.reservoir_stiffness, &a.orifice_damping) {
+            (None, None) => None,
+            (Some(k), Some(c)) => Some(Reservoir {
+                stiffness: self.positive(s, k, "the reservoir stiffness")?,
+                damping: self.positive(s, c, "the orifice damping")?,
+            }),
+            (Some(k), None) => {
+                return Err(Error::input(
+                    k.loc.clone(),
+                    format!(
+                        "air spring '{}' has a reservoir but no 'orifice_damping' between it \
+                         and the bag [N s/m]",
+                        flat.name
+                    ),
+                ));
+            }
+            (None, Some(c)) => {
+                return Err(Error::input(
+                    c.loc.clone(),
+                    format!(
+                        "air spring '{}' has an orifice but no 'reservoir_stiffness' behind it",
+                        flat.name
+                    ),
+                ));
+            }
+        };
+        let area_stiffness = self.scopes.eval_or(s, a.area_stiffness.as_ref(), 0.0)?;
+        let el = AirSpring {
+            name: flat.name.clone(),
+            from,
+            to,
+            direction,
+            area_stiffness,
+            bag_stiffness,
+            reservoir,
+            shear_stiffness: match &a.shear_stiffness {
+                Some(e) => self.nonneg(s, e, "the shear stiffness")?,
+                None => 0.0,
+            },
+            preload: self.vec3(s, a.preload.as_ref(), None)?,
+        };
+        if el.static_stiffness() <= 0.0 || area_stiffness + bag_stiffness <= 0.0 {
+            let at = a
+                .area_stiffness
+                .as_ref()
+                .map_or(flat.spec.loc.clone(), |e| e.loc.clone());
+            return Err(Error::input(
+                at,
+                format!(
+                    "air spring '{}' has no positive axial stiffness (area {} N/m with the \
+                     bag and reservoir {} N/m)",
+                    flat.name,
+                    area_stiffness,
+                    el.static_stiffness() - area_stiffness
+                ),
+            ));
+        }
+        Ok(Box::new(el))
     }
 
     /// A file path from the model file, relative to the model's directory.

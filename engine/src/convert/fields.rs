@@ -120,6 +120,58 @@ pub(super) fn element_fields(e: &ElementSpec) -> Vec<(&'static str, Field)> {
             f.push(("direction", dir(direction)));
             f.push(("force", Field::Expr(force.clone())));
         }
+        ElementKindSpec::Friction(fr) => {
+            f.push(("direction", dir(&fr.direction)));
+            let ex = |f: &mut Vec<(&'static str, Field)>, k: &'static str, v: &Option<ExprSrc>| {
+                if let Some(v) = v {
+                    f.push((k, Field::Expr(v.clone())));
+                }
+            };
+            ex(&mut f, "slip_force", &fr.slip_force);
+            ex(&mut f, "friction", &fr.friction);
+            if let Some(d) = &fr.normal_direction {
+                f.push(("normal_direction", dir(d)));
+            }
+            ex(&mut f, "normal_stiffness", &fr.normal_stiffness);
+            ex(&mut f, "normal_preload", &fr.normal_preload);
+            f.push(("stick_stiffness", Field::Expr(fr.stick_stiffness.clone())));
+        }
+        ElementKindSpec::Tabulated(t) => {
+            f.push(("direction", dir(&t.direction)));
+            for (k, v) in [
+                ("force_deflection", &t.force_deflection),
+                ("unloading", &t.unloading),
+                ("force_velocity", &t.force_velocity),
+            ] {
+                if let Some(v) = v {
+                    f.push((k, Field::Table(v.value.clone())));
+                }
+            }
+            if let Some(v) = &t.stick_stiffness {
+                f.push(("stick_stiffness", Field::Expr(v.clone())));
+            }
+        }
+        ElementKindSpec::AirSpring(a) => {
+            if let Some(d) = &a.direction {
+                f.push(("direction", dir(d)));
+            }
+            if let Some(v) = &a.area_stiffness {
+                f.push(("area_stiffness", Field::Expr(v.clone())));
+            }
+            f.push(("bag_stiffness", Field::Expr(a.bag_stiffness.clone())));
+            for (k, v) in [
+                ("reservoir_stiffness", &a.reservoir_stiffness),
+                ("orifice_damping", &a.orifice_damping),
+                ("shear_stiffness", &a.shear_stiffness),
+            ] {
+                if let Some(v) = v {
+                    f.push((k, Field::Expr(v.clone())));
+                }
+            }
+            if let Some(p) = &a.preload {
+                f.push(("preload", Field::Vec3(p.clone())));
+            }
+        }
         ElementKindSpec::WheelRail(w) => {
             let text =
                 |s: &Option<Spanned<String>>| s.as_ref().map(|v| Field::Text(v.value.clone()));

@@ -39,6 +39,16 @@ impl PiecewiseLinear {
         self
     }
 
+    /// The table's points (x, y).
+    pub fn points(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.x.iter().copied().zip(self.y.iter().copied())
+    }
+
+    /// The function's value at `x`.
+    pub fn at(&self, x: f64) -> f64 {
+        self.value(x)
+    }
+
     /// Segment index k with x[k] <= x < x[k+1] (clamped to the end segments).
     fn segment(&self, x: f64) -> usize {
         let n = self.x.len();

@@ -20,10 +20,11 @@ use grammar::vehicle::{
 
 use crate::diag::{Error, Location, SourceFile, Span};
 use crate::spec::{
-    AttachSpec, BodySpec, Coord, CoordMotion, CoordSpec, DirectionSpec, ElementKindSpec,
-    ElementSpec, ExprSrc, FrameSpec, InertiaSpec, InitialSpec, InstanceSpec, OutputSpec,
-    OutputTarget, OutputWhat, ParamSpec, Quantity, SimulationSpec, Spanned, Spec, StartKind,
-    TemplateSpec, TrackSourceSpec, TrackSpec, Vec3Src, WheelRailSpec,
+    AirSpringSpec, AttachSpec, BodySpec, Coord, CoordMotion, CoordSpec, DirectionSpec,
+    ElementKindSpec, ElementSpec, ExprSrc, FrameSpec, FrictionSpec, InertiaSpec, InitialSpec,
+    InstanceSpec, OutputSpec, OutputTarget, OutputWhat, ParamSpec, Quantity, SimulationSpec,
+    Spanned, Spec, StartKind, TableSpec, TabulatedSpec, TemplateSpec, TrackSourceSpec, TrackSpec,
+    Vec3Src, WheelRailSpec,
 };
 
 /// The file extension of DSL model files.
@@ -776,6 +777,26 @@ impl Lower {
         let v3 = |key: &str| get(key).map(|v| self.vec3(v, key)).transpose();
         let txt = |key: &str| get(key).map(|v| self.value_text(v, key)).transpose();
         let boo = |key: &str| get(key).map(|v| self.value_bool(v, key)).transpose();
+        let tab = |key: &str, row: &str| -> Result<Option<TableSpec>, Error> {
+            let Some(v) = get(key) else { return Ok(None) };
+            let rows = self.list(v, key)?;
+            let mut out = Vec::new();
+            for r in rows {
+                let pair = self.list(r, "table row")?;
+                if pair.len() != 2 {
+                    return Err(self.err(
+                        r.span,
+                        format!("a {key} row is {row}, found {} values", pair.len()),
+                    ));
+                }
+                out.push([
+                    self.value_expr(&pair[0], key)?,
+                    self.value_expr(&pair[1], key)?,
+                ]);
+            }
+            Ok(Some(Spanned::new(out, self.loc(v.span))))
+        };
+        let dirn = |key: &str| get(key).map(|v| self.direction(v)).transpose();
         let kind = match ty {
             "spring_damper" => ElementKindSpec::SpringDamper {
                 stiffness: v3("stiffness")?,
@@ -817,30 +838,7 @@ impl Lower {
                 damping: ex("damping")?.ok_or_else(|| missing("damping"))?,
             },
             "bump_stop" => {
-                let table = match get("table") {
-                    None => None,
-                    Some(v) => {
-                        let rows = self.list(v, "table")?;
-                        let mut out = Vec::new();
-                        for r in rows {
-                            let pair = self.list(r, "table row")?;
-                            if pair.len() != 2 {
-                                return Err(self.err(
-                                    r.span,
-                                    format!(
-                                        "a table row is [compression, force], found {} values",
-                                        pair.len()
-                                    ),
-                                ));
-                            }
-                            out.push([
-                                self.value_expr(&pair[0], "table")?,
-                                self.value_expr(&pair[1], "table")?,
-                            ]);
-                        }
-                        Some(Spanned::new(out, self.loc(v.span)))
-                    }
-                };
+                let table = tab("table", "[compression, force]")?;
                 let stiffness = ex("stiffness")?;
                 if table.is_none() && stiffness.is_none() {
                     return Err(Error::input(
@@ -879,6 +877,32 @@ impl Lower {
                     damping: ex("damping")?,
                 }
             }
+            "friction" => ElementKindSpec::Friction(Box::new(FrictionSpec {
+                direction: dirn("direction")?.ok_or_else(|| missing("direction"))?,
+                slip_force: ex("slip_force")?,
+                friction: ex("friction")?,
+                normal_direction: dirn("normal_direction")?,
+                normal_stiffness: ex("normal_stiffness")?,
+                normal_preload: ex("normal_preload")?,
+                stick_stiffness: ex("stick_stiffness")?
+                    .ok_or_else(|| missing("stick_stiffness"))?,
+            })),
+            "tabulated" => ElementKindSpec::Tabulated(Box::new(TabulatedSpec {
+                direction: dirn("direction")?.ok_or_else(|| missing("direction"))?,
+                force_deflection: tab("force_deflection", "[deflection, force]")?,
+                unloading: tab("unloading", "[deflection, force]")?,
+                force_velocity: tab("force_velocity", "[velocity, force]")?,
+                stick_stiffness: ex("stick_stiffness")?,
+            })),
+            "air_spring" => ElementKindSpec::AirSpring(Box::new(AirSpringSpec {
+                direction: dirn("direction")?,
+                area_stiffness: ex("area_stiffness")?,
+                bag_stiffness: ex("bag_stiffness")?.ok_or_else(|| missing("bag_stiffness"))?,
+                reservoir_stiffness: ex("reservoir_stiffness")?,
+                orifice_damping: ex("orifice_damping")?,
+                shear_stiffness: ex("shear_stiffness")?,
+                preload: v3("preload")?,
+            })),
             "force_law" => ElementKindSpec::ForceLaw {
                 direction: self.direction(get("direction").ok_or_else(|| missing("direction"))?)?,
                 force: ex("force")?.ok_or_else(|| missing("force"))?,

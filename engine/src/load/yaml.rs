@@ -17,10 +17,11 @@ use serde_saphyr::Spanned as YSpanned;
 
 use crate::diag::{Error, Location, SourceFile, Span};
 use crate::spec::{
-    AttachSpec, BodySpec, Coord, CoordMotion, CoordSpec, DirectionSpec, ElementKindSpec,
-    ElementSpec, ExprSrc, FrameSpec, InertiaSpec, InitialSpec, InstanceSpec, OutputSpec,
-    OutputTarget, OutputWhat, ParamSpec, Quantity, SimulationSpec, Spanned, Spec, StartKind,
-    TemplateSpec, TrackSourceSpec, TrackSpec, Vec3Src, WheelRailSpec,
+    AirSpringSpec, AttachSpec, BodySpec, Coord, CoordMotion, CoordSpec, DirectionSpec,
+    ElementKindSpec, ElementSpec, ExprSrc, FrameSpec, FrictionSpec, InertiaSpec, InitialSpec,
+    InstanceSpec, OutputSpec, OutputTarget, OutputWhat, ParamSpec, Quantity, SimulationSpec,
+    Spanned, Spec, StartKind, TabulatedSpec, TemplateSpec, TrackSourceSpec, TrackSpec, Vec3Src,
+    WheelRailSpec,
 };
 use crate::yaml_error::yaml_error;
 
@@ -403,7 +404,7 @@ struct RawElement {
     /// Name of the element, unique in its scope.
     #[schemars(with = "schema::Text")]
     name: YSpanned<String>,
-    /// Element type: spring_damper, series_spring_damper, bump_stop, torsion, force_law or wheel_rail.
+    /// Element type: spring_damper, series_spring_damper, bump_stop, torsion, force_law, friction, tabulated, air_spring or wheel_rail.
     #[serde(rename = "type")]
     #[schemars(with = "schema::Text")]
     kind: YSpanned<String>,
@@ -459,6 +460,61 @@ struct RawElement {
     #[serde(default)]
     #[schemars(with = "Option<schema::Expression>")]
     force: Option<SExpr>,
+    // friction
+    /// Constant part of the slip force of a friction element [N] (default 0).
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    slip_force: Option<SExpr>,
+    /// Direction of the deflection that sets the normal load of a friction element: x, y, z or a vector (default: its sliding direction).
+    #[serde(default)]
+    #[schemars(with = "Option<RawDirection>")]
+    normal_direction: Option<YSpanned<RawDirection>>,
+    /// Normal load per metre of deflection along `normal_direction` [N/m] (default 0).
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    normal_stiffness: Option<SExpr>,
+    /// Normal load at zero deflection [N] (default 0).
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    normal_preload: Option<SExpr>,
+    /// Pre-sliding (stick) stiffness of a friction element, or the transition stiffness between the loading and unloading curves of a tabulated one [N/m].
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    stick_stiffness: Option<SExpr>,
+    // tabulated
+    /// Force–deflection curve: rows [deflection m, tension force N], piecewise linear; the loading curve when `unloading` is given.
+    #[serde(default)]
+    #[schemars(with = "Option<Vec<[schema::Expression; 2]>>")]
+    force_deflection: Option<YSpanned<Vec<[SExpr; 2]>>>,
+    /// Unloading curve (followed while the deflection decreases): rows [deflection m, tension force N], below the loading curve.
+    #[serde(default)]
+    #[schemars(with = "Option<Vec<[schema::Expression; 2]>>")]
+    unloading: Option<YSpanned<Vec<[SExpr; 2]>>>,
+    /// Force–velocity curve of the damper: rows [deflection rate m/s, tension force N], piecewise linear.
+    #[serde(default)]
+    #[schemars(with = "Option<Vec<[schema::Expression; 2]>>")]
+    force_velocity: Option<YSpanned<Vec<[SExpr; 2]>>>,
+    // air_spring
+    /// Area stiffness of an air spring [N/m] (default 0; negative when the effective area shrinks under compression).
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    area_stiffness: Option<SExpr>,
+    /// Volume stiffness of the air spring's bag [N/m].
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    bag_stiffness: Option<SExpr>,
+    /// Volume stiffness of the surge reservoir [N/m] (none: no reservoir).
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    reservoir_stiffness: Option<SExpr>,
+    /// Orifice damping between bag and reservoir [N s/m] (needed with a reservoir).
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    orifice_damping: Option<SExpr>,
+    /// Shear stiffness of the bellows across its axis [N/m] (default 0).
+    #[serde(default)]
+    #[schemars(with = "Option<schema::Expression>")]
+    shear_stiffness: Option<SExpr>,
     // wheel_rail
     /// The wheelset body this contact acts on (the element runs from `ground` to it).
     #[serde(default)]
@@ -532,7 +588,7 @@ struct RawElement {
     #[serde(default)]
     #[schemars(with = "Option<schema::CreepLaw>")]
     creep: Option<YSpanned<String>>,
-    /// Friction coefficient μ (needed by the saturated laws; default 0.4 for the Nadal limit otherwise).
+    /// Friction coefficient μ: of the wheel–rail contact (needed by the saturated laws; default 0.4 for the Nadal limit otherwise), or of a friction element on its normal load (default 0).
     #[serde(default)]
     #[schemars(with = "Option<schema::Expression>")]
     friction: Option<SExpr>,
@@ -1181,21 +1237,18 @@ impl Ctx {
         let ty = raw.kind.value.as_str();
         // fields each type accepts, to reject the others with a clear message
         let Some(keys) = crate::spec::element_type_keys(ty) else {
-            const TYPES: &[&str] = &[
-                "spring_damper",
-                "series_spring_damper",
-                "bump_stop",
-                "torsion",
-                "force_law",
-                "wheel_rail",
-            ];
-            let hint = crate::diag::closest(ty, TYPES)
+            let types: Vec<&str> = crate::spec::ELEMENT_TYPE_KEYS
+                .iter()
+                .map(|(t, _)| *t)
+                .collect();
+            let hint = crate::diag::closest(ty, &types)
                 .map(|t| format!("; did you mean '{t}'?"))
                 .unwrap_or_default();
             return Err(Error::input(
                 kind_loc,
                 format!(
-                    "unknown element type '{ty}' (expected spring_damper, series_spring_damper, bump_stop, torsion, force_law or wheel_rail){hint}"
+                    "unknown element type '{ty}' (expected {}){hint}",
+                    types.join(", ")
                 ),
             ));
         };
@@ -1278,6 +1331,52 @@ impl Ctx {
             ("table", raw.table.as_ref().map(|s| &s.referenced)),
             ("axis", raw.axis.as_ref().map(|s| &s.referenced)),
             ("force", raw.force.as_ref().map(|s| &s.referenced)),
+            ("slip_force", raw.slip_force.as_ref().map(|s| &s.referenced)),
+            (
+                "normal_direction",
+                raw.normal_direction.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "normal_stiffness",
+                raw.normal_stiffness.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "normal_preload",
+                raw.normal_preload.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "stick_stiffness",
+                raw.stick_stiffness.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "force_deflection",
+                raw.force_deflection.as_ref().map(|s| &s.referenced),
+            ),
+            ("unloading", raw.unloading.as_ref().map(|s| &s.referenced)),
+            (
+                "force_velocity",
+                raw.force_velocity.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "area_stiffness",
+                raw.area_stiffness.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "bag_stiffness",
+                raw.bag_stiffness.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "reservoir_stiffness",
+                raw.reservoir_stiffness.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "orifice_damping",
+                raw.orifice_damping.as_ref().map(|s| &s.referenced),
+            ),
+            (
+                "shear_stiffness",
+                raw.shear_stiffness.as_ref().map(|s| &s.referenced),
+            ),
         ];
         for &(field, l) in present {
             if let Some(l) = l
@@ -1340,6 +1439,18 @@ impl Ctx {
                     },
                 }
             };
+        let ex = |x: &Option<SExpr>| x.as_ref().map(|v| self.expr(v));
+        let tab = |t: &Option<YSpanned<Vec<[SExpr; 2]>>>| {
+            t.as_ref().map(|t| {
+                Spanned::new(
+                    t.value
+                        .iter()
+                        .map(|row| [self.expr(&row[0]), self.expr(&row[1])])
+                        .collect(),
+                    self.loc(&t.referenced),
+                )
+            })
+        };
         let kind = match ty {
             "spring_damper" => ElementKindSpec::SpringDamper {
                 stiffness: vec3_opt(&raw.stiffness, "stiffness")?,
@@ -1393,6 +1504,42 @@ impl Ctx {
                     stiffness,
                 }
             }
+            "friction" => ElementKindSpec::Friction(Box::new(FrictionSpec {
+                direction: self
+                    .direction(raw.direction.as_ref().ok_or_else(|| missing("direction"))?)?,
+                slip_force: ex(&raw.slip_force),
+                friction: ex(&raw.friction),
+                normal_direction: raw
+                    .normal_direction
+                    .as_ref()
+                    .map(|d| self.direction(d))
+                    .transpose()?,
+                normal_stiffness: ex(&raw.normal_stiffness),
+                normal_preload: ex(&raw.normal_preload),
+                stick_stiffness: ex(&raw.stick_stiffness)
+                    .ok_or_else(|| missing("stick_stiffness"))?,
+            })),
+            "tabulated" => ElementKindSpec::Tabulated(Box::new(TabulatedSpec {
+                direction: self
+                    .direction(raw.direction.as_ref().ok_or_else(|| missing("direction"))?)?,
+                force_deflection: tab(&raw.force_deflection),
+                unloading: tab(&raw.unloading),
+                force_velocity: tab(&raw.force_velocity),
+                stick_stiffness: ex(&raw.stick_stiffness),
+            })),
+            "air_spring" => ElementKindSpec::AirSpring(Box::new(AirSpringSpec {
+                direction: raw
+                    .direction
+                    .as_ref()
+                    .map(|d| self.direction(d))
+                    .transpose()?,
+                area_stiffness: ex(&raw.area_stiffness),
+                bag_stiffness: ex(&raw.bag_stiffness).ok_or_else(|| missing("bag_stiffness"))?,
+                reservoir_stiffness: ex(&raw.reservoir_stiffness),
+                orifice_damping: ex(&raw.orifice_damping),
+                shear_stiffness: ex(&raw.shear_stiffness),
+                preload: raw.preload.as_ref().map(|v| self.vec3(v)),
+            })),
             "torsion" => {
                 let axis = raw.axis.as_ref().ok_or_else(|| missing("axis"))?;
                 let axis_loc = self.loc(&axis.referenced);

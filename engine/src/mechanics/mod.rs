@@ -94,6 +94,9 @@ pub struct InternalState {
     pub name: String,
     pub element: ElementId,
     pub rate: Option<NodeId>,
+    /// Held at its start value (zero) by the static equilibrium search: a state that rest
+    /// leaves undetermined (the force of a stuck friction element).
+    pub held_at_rest: bool,
 }
 
 /// Collects the generalised forces emitted by force elements.
@@ -437,11 +440,22 @@ impl<'a> Assembly<'a> {
 
     /// Create an internal first-order state; returns its value node.
     pub fn add_internal_state(&mut self, name: impl Into<String>) -> (usize, NodeId) {
+        self.internal_state(name.into(), false)
+    }
+
+    /// An internal state the static equilibrium holds at zero (see
+    /// [`InternalState::held_at_rest`]).
+    pub fn add_internal_state_held(&mut self, name: impl Into<String>) -> (usize, NodeId) {
+        self.internal_state(name.into(), true)
+    }
+
+    fn internal_state(&mut self, name: String, held_at_rest: bool) -> (usize, NodeId) {
         let k = self.internal.len();
         self.internal.push(InternalState {
-            name: name.into(),
+            name,
             element: self.current,
             rate: None,
+            held_at_rest,
         });
         let node = self.g.var(self.first_internal_var + k);
         (k, node)

@@ -13,6 +13,7 @@
 //! | [`stability`] | `stability.*` | Klingel's kinematic wavelength, critical speed of a suspended wheelset |
 //! | [`dytsi`] | `dytsi.*` | DYTSI's RSGEO contact table and the Cooperrider transient against DYTSI's output |
 //! | [`kinematics`] | `kinematics.*` | exact rotations: pendulums, sway with m g h, large swings, the gyroscopic couple |
+//! | [`suspension`] | `friction.*`, `tabulated.*`, `air_spring.*` | dry friction, tabulated springs and dampers with hysteresis, the air spring |
 //!
 //! A new family is a module with a `cases()` function, added to [`all_cases`].
 
@@ -24,6 +25,7 @@ pub mod en15302;
 pub mod kinematics;
 pub mod safety;
 pub mod stability;
+pub mod suspension;
 pub mod touati2018;
 pub mod track;
 pub mod wheelset;
@@ -42,6 +44,7 @@ pub fn all_cases() -> Vec<Case> {
     v.extend(track::cases());
     v.extend(core::cases());
     v.extend(kinematics::cases());
+    v.extend(suspension::cases());
     v.extend(safety::cases());
     v.extend(dytsi::cases());
     v

@@ -291,6 +291,43 @@ pub(super) fn element_variants(schema: &mut Schema) {
                 required.extend(["axis", "stiffness"]);
             }
             "force_law" => required.extend(["direction", "force"]),
+            "friction" => {
+                p.insert(
+                    "friction".into(),
+                    described(
+                        "Friction coefficient on the normal load (default 0).",
+                        expr.clone(),
+                    ),
+                );
+                required.extend(["direction", "stick_stiffness"]);
+            }
+            "tabulated" => {
+                required.push("direction");
+                extra.insert(
+                    "anyOf".into(),
+                    serde_json::json!([
+                        {"required": ["force_deflection"]},
+                        {"required": ["force_velocity"]}
+                    ]),
+                );
+            }
+            "air_spring" => {
+                p.insert(
+                    "direction".into(),
+                    described(
+                        "Axis of the air spring: x, y, z or a vector (default z).",
+                        all["direction"].clone(),
+                    ),
+                );
+                p.insert(
+                    "preload".into(),
+                    described(
+                        "Force on the `to` body at zero deflection, in the track frame [N] (default zero).",
+                        vec3.clone(),
+                    ),
+                );
+                required.push("bag_stiffness");
+            }
             _ => {}
         }
         // a required key given as null is missing to the loader

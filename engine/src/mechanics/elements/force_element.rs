@@ -104,6 +104,11 @@ pub trait ForceElement: fmt::Debug + Send + Sync {
     fn spins_body(&self) -> Option<(crate::mechanics::BodyId, f64)> {
         None
     }
+    /// What a linearisation at rest makes of the element, when that differs from its
+    /// behaviour in motion (dry friction is stuck at rest): printed by the linear analyses.
+    fn linearisation_note(&self) -> Option<String> {
+        None
+    }
 }
 
 /// Apply the tension-positive force vector `f` of an element: `−f` on `to`, `+f` on `from`.

@@ -10,17 +10,23 @@
 //! deflection `d = (displacement of the 'to' point) − (displacement of the 'from' point)`;
 //! the force on the `to` body is `−f`, on the `from` body `+f`.
 
+mod air_spring;
 mod bump_stop;
 mod force_element;
 mod force_law;
+mod friction;
 mod series;
 mod spring_damper;
+mod tabulated;
 mod torsion;
 
+pub use air_spring::{AirSpring, Reservoir};
 pub use bump_stop::BumpStop;
 pub(crate) use force_element::fmt_num;
 pub use force_element::{Attachment, ElementChannel, ElementEvent, Emitted, ForceElement, fmt3};
 pub use force_law::{ForceLaw, LawBuilder};
+pub use friction::{Friction, NormalLoad};
 pub use series::SeriesSpringDamper;
 pub use spring_damper::SpringDamper;
+pub use tabulated::{Hysteresis, Tabulated};
 pub use torsion::Torsion;
