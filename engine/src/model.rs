@@ -189,13 +189,56 @@ impl Model {
         self.dofs.len()
     }
 
-    /// What a linearisation at rest makes of elements that behave differently in motion
-    /// (dry friction is stuck at rest), one sentence per element, for the linear analyses.
+    /// What a linearisation at rest makes of elements that behave differently in motion:
+    /// dry friction (and hysteresis) is stuck at rest, a spring of its stick stiffness. One
+    /// sentence for the linear analyses, or none.
     pub fn linearisation_notes(&self) -> Vec<String> {
-        self.elements
+        let stuck: Vec<(&str, f64, f64)> = self
+            .elements
             .iter()
-            .filter_map(|e| e.element.linearisation_note())
-            .collect()
+            .filter_map(|e| {
+                e.element
+                    .stuck_at_rest()
+                    .map(|(k, slip)| (e.element.name(), k, slip))
+            })
+            .collect();
+        if stuck.is_empty() {
+            return Vec::new();
+        }
+        let range = |v: Vec<f64>, scale: f64| {
+            let lo = v.iter().copied().fold(f64::INFINITY, f64::min) * scale;
+            let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max) * scale;
+            if hi - lo <= 1e-9 * hi.abs() {
+                format!("{lo:.3}")
+            } else {
+                format!("{lo:.3}-{hi:.3}")
+            }
+        };
+        let names: Vec<&str> = stuck.iter().map(|s| s.0).collect();
+        let (one, them) = if stuck.len() == 1 {
+            (
+                format!("element '{}' with dry friction is", names[0]),
+                "its",
+            )
+        } else {
+            (
+                format!(
+                    "{} elements with dry friction ({}) are",
+                    stuck.len(),
+                    names.join(", ")
+                ),
+                "their",
+            )
+        };
+        vec![format!(
+            "{one} linearised stuck, as springs of {them} stick \
+             stiffness ({} MN/m): the linear results hold for motions across {} below {them} \
+             slip displacements ({} mm); larger motions slide, which only a time simulation \
+             shows",
+            range(stuck.iter().map(|s| s.1).collect(), 1e-6),
+            if stuck.len() == 1 { "it" } else { "them" },
+            range(stuck.iter().map(|s| s.2).collect(), 1e3),
+        )]
     }
 
     /// Whether the model runs on a track with irregularities (a `track:` section).

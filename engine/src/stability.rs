@@ -89,13 +89,52 @@ pub fn linearise(model: &Model) -> Result<Linearisation, Error> {
     }
     let eq = crate::simulate::static_equilibrium(model)?;
     let a = jacobian_dense(model, 0.0, &eq.state);
+    let (a, names) = eliminate_stuck_states(model, a);
     Ok(Linearisation {
         speed: model.speed,
         state: eq.state,
         iterations: eq.iterations,
         a,
-        names: mode_names(model),
+        names,
     })
+}
+
+/// Remove the internal states that a linearisation at rest turns into pure integrators of
+/// the velocities (the force of a stuck friction element: at rest `dF/dt = k_s v`).
+///
+/// Such a state `w` with `ẇ = G q̇` equals `G q` plus a constant, so substituting it adds
+/// `(∂f/∂w) G` to the position columns and drops `w`: the same motions, without the zero
+/// eigenvalue per state whose cluster would otherwise blur the eigenvalues near zero. States
+/// the equilibrium settles (series dampers, air-spring reservoirs) stay.
+fn eliminate_stuck_states(model: &Model, mut a: Mat<f64>) -> (Mat<f64>, Vec<String>) {
+    let n = model.ndof();
+    let ns = model.nstates();
+    let integrator = |s: usize| {
+        model.internal[s - 2 * n].held_at_rest && (0..n).chain(2 * n..ns).all(|j| a[(s, j)] == 0.0)
+    };
+    let removed: Vec<usize> = (2 * n..ns).filter(|&s| integrator(s)).collect();
+    if removed.is_empty() {
+        return (a, mode_names(model));
+    }
+    for &s in &removed {
+        let g: Vec<f64> = (0..n).map(|j| a[(s, n + j)]).collect();
+        for r in 0..ns {
+            let c = a[(r, s)];
+            if c != 0.0 {
+                for (j, gj) in g.iter().enumerate() {
+                    a[(r, j)] += c * gj;
+                }
+            }
+        }
+    }
+    let kept: Vec<usize> = (0..ns).filter(|i| !removed.contains(i)).collect();
+    let reduced = Mat::<f64>::from_fn(kept.len(), kept.len(), |i, j| a[(kept[i], kept[j])]);
+    let names = if kept.len() == 2 * n {
+        model.dofs.iter().map(|d| d.name.clone()).collect()
+    } else {
+        kept.iter().map(|&i| model.state_name(i)).collect()
+    };
+    (reduced, names)
 }
 
 /// The linear modes of a model at its running speed, on the ideal tangent track.

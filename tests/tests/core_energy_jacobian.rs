@@ -108,7 +108,30 @@ fn check_jacobian(m: &engine::model::Model, label: &str) {
                             fd = fd_s;
                             rel = rel_of(fd_s);
                         }
+                        // the five-point stencil, O(h⁴): where a large rate carries a small
+                        // smooth dependence (a stuck friction force's rate k_s v ≈ 1e7 N/s and
+                        // its slip force's dependence on the load, ∂/∂ carbody.z ≈ −217 on the
+                        // freight wagon), rounding limits short steps and the O(h²)
+                        // truncation long ones to about 1e-6 between them
+                        let (mut g2p, mut g2m) = (vec![0.0; ns], vec![0.0; ns]);
+                        let mut y2 = y.clone();
+                        y2[j] += 2.0 * hs;
+                        m.eval_rhs(&mut data, t, &y2, &mut g2p);
+                        y2[j] = y[j] - 2.0 * hs;
+                        m.eval_rhs(&mut data, t, &y2, &mut g2m);
+                        let fd_5 = (8.0 * (gp[i] - gm[i]) - (g2p[i] - g2m[i])) / (12.0 * hs);
+                        if rel_of(fd_5) < rel {
+                            fd = fd_5;
+                            rel = rel_of(fd_5);
+                        }
                     }
+                }
+                // below the rounding of the difference quotient itself, ~10 ulp of the
+                // right-hand side over the step, no reference is better (a stuck friction
+                // force's rate is k_s v ≈ 1e7 N/s at a random state: 3e-2 at h = 1e-6)
+                let floor = 10.0 * f64::EPSILON * fp[i].abs().max(fm[i].abs()) / h;
+                if (fd - exact).abs() <= floor {
+                    rel = 0.0;
                 }
                 worst = worst.max(rel);
                 assert!(
@@ -166,6 +189,18 @@ elements:
   - {name: arb, type: torsion, from: a, to: b, axis: roll, stiffness: 9.4e5, damping: 100}
   - {name: law, type: force_law, from: ground, to: {body: b, at: [0, 0, 0.2]}, direction: z,
      force: "k * d + 1e7 * d^3 + 300 * v * abs(v)"}
+  - {name: slider, type: friction, from: a, to: b, direction: [0.2, 1, 0], slip_force: 300,
+     friction: 0.3, normal_direction: z, normal_stiffness: 1e5, normal_preload: 2000,
+     stick_stiffness: 1e6}
+  - {name: curves, type: tabulated, from: {body: a, at: [0.2, 0, 0]}, to: b, direction: [0, 1, 1],
+     force_deflection: [[-0.1, -2e4], [0, 0], [0.05, 3e3]],
+     unloading: [[-0.1, -2.2e4], [0.05, 2e3]], stick_stiffness: 5e5,
+     force_velocity: [[-1, -3e3], [0, 0], [1, 2e3]]}
+  - {name: air, type: air_spring, from: ground, to: {body: a, at: [-0.5, 0.3, -0.4]},
+     area_stiffness: -2e4, bag_stiffness: 3e5, reservoir_stiffness: 2e5, orifice_damping: 1e4,
+     shear_stiffness: 1e5, preload: [0, 100, 4000]}
+  - {name: air2, type: air_spring, from: {body: a, at: [0, -0.3, 0]}, to: {body: b, at: [0, 0, 0.3]},
+     direction: [0, 0.1, 1], bag_stiffness: 2e5}
 "#;
 
 #[test]

@@ -211,6 +211,12 @@ pub fn nearest_in_frequency(
         })
 }
 
+/// Damping ratios within ±this of zero are neutral, not unstable: an undamped mode (a
+/// suspension without dampers, or dry friction linearised stuck) has ζ = 0 up to rounding,
+/// ~1e-15, and must not count as the onset of hunting. A mode at ζ = −1e-9 grows by 6e-9 per
+/// cycle, far below anything a time simulation would show.
+pub const NEUTRAL_DAMPING: f64 = 1e-9;
+
 /// Settings of the critical-speed search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScanOptions {
@@ -294,11 +300,12 @@ where
     for &v in speeds {
         points.push(eval(v)?);
     }
-    let unstable_at_first_speed = points[0].damping_ratio <= 0.0;
+    let unstable = |p: &ScanPoint| p.damping_ratio < -NEUTRAL_DAMPING;
+    let unstable_at_first_speed = unstable(&points[0]);
     let mut critical = None;
     let crossing = points
         .windows(2)
-        .position(|w| w[0].damping_ratio > 0.0 && w[1].damping_ratio <= 0.0);
+        .position(|w| !unstable(&w[0]) && unstable(&w[1]));
     if let (false, Some(k)) = (unstable_at_first_speed, crossing) {
         let (mut lo, mut hi) = (points[k], points[k + 1]);
         for _ in 0..opts.max_bisections {
@@ -306,7 +313,7 @@ where
                 break;
             }
             let mid = eval(0.5 * (lo.speed + hi.speed))?;
-            if mid.damping_ratio > 0.0 {
+            if !unstable(&mid) {
                 lo = mid;
             } else {
                 hi = mid;

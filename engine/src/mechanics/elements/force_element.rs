@@ -104,9 +104,10 @@ pub trait ForceElement: fmt::Debug + Send + Sync {
     fn spins_body(&self) -> Option<(crate::mechanics::BodyId, f64)> {
         None
     }
-    /// What a linearisation at rest makes of the element, when that differs from its
-    /// behaviour in motion (dry friction is stuck at rest): printed by the linear analyses.
-    fn linearisation_note(&self) -> Option<String> {
+    /// For an element that a linearisation at rest sees stuck (dry friction): its stick
+    /// stiffness [N/m] and the slip displacement [m] below which that holds. The linear
+    /// analyses say so.
+    fn stuck_at_rest(&self) -> Option<(f64, f64)> {
         None
     }
 }

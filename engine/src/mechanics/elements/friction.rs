@@ -23,7 +23,7 @@
 //!
 //! The friction force starts at zero and is held there by the static equilibrium search (at
 //! rest the law leaves it undetermined). A linearisation at rest sees the element stuck: a
-//! spring of stiffness `k_s` (`linearisation_note`).
+//! spring of stiffness `k_s` (`stuck_at_rest`).
 
 use crate::diag::Error;
 use crate::expr::{BinOp, NodeId, UnOp};
@@ -121,17 +121,10 @@ impl ForceElement for Friction {
             fmt_num(self.nominal_slip_force() / self.stick_stiffness)
         )
     }
-    fn linearisation_note(&self) -> Option<String> {
-        let fc = self.nominal_slip_force();
-        Some(format!(
-            "friction '{}' is linearised stuck, as a spring of its stick stiffness {} N/m: \
-             the linear results hold for motions across it below its slip displacement \
-             F_c / k_s = {:.3} mm (F_c = {} N); larger motions slide, which only a time \
-             simulation shows",
-            self.name,
-            fmt_num(self.stick_stiffness),
-            1e3 * fc / self.stick_stiffness,
-            fmt_num(fc)
+    fn stuck_at_rest(&self) -> Option<(f64, f64)> {
+        Some((
+            self.stick_stiffness,
+            self.nominal_slip_force() / self.stick_stiffness,
         ))
     }
     fn emit(&self, asm: &mut Assembly) -> Result<Emitted, Error> {

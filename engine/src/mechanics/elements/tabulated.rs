@@ -85,17 +85,9 @@ impl ForceElement for Tabulated {
         }
         format!("{} along {}", parts.join(", "), super::fmt3(self.direction))
     }
-    fn linearisation_note(&self) -> Option<String> {
+    fn stuck_at_rest(&self) -> Option<(f64, f64)> {
         let h = self.hysteresis.as_ref()?;
-        Some(format!(
-            "tabulated '{}' is linearised stuck on its hysteresis loop, as the backbone's \
-             slope plus its transition stiffness {} N/m: the linear results hold for motions \
-             below about {:.3} mm; larger motions follow the loading and unloading curves, \
-             which only a time simulation shows",
-            self.name,
-            fmt_num(h.stick_stiffness),
-            1e3 * h.min_half_width / h.stick_stiffness
-        ))
+        Some((h.stick_stiffness, h.min_half_width / h.stick_stiffness))
     }
     fn emit(&self, asm: &mut Assembly) -> Result<Emitted, Error> {
         let u = self.direction;
