@@ -84,6 +84,11 @@ pub struct AxleChannels {
     /// Static wheel load Q0 [N]; by default the mean of each wheel's Q over the run.
     #[serde(default)]
     pub q0: Option<f64>,
+    /// The friction coefficient and flange angle [deg] of the axle's wheel–rail element,
+    /// found by the compiler from the force channels (not a file key).
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub contact: Option<(f64, f64)>,
 }
 
 /// Running-safety evaluation: the axles and the processing settings.
@@ -805,6 +810,7 @@ pub fn analyze(ch: &Channels, cfg: &AnalysisConfig) -> Result<AnalysisResults, E
                 fs,
                 a.q0.map(|q| (q, q)),
                 &sc.settings,
+                a.contact,
             )?);
         }
     }

@@ -426,15 +426,12 @@ pub fn write_outputs(
     if !safety_rows.is_empty() {
         let _ = writeln!(
             md,
-            "### Running safety\n\nForces low-passed at {} Hz, {} m sliding mean every {} m, {} % percentiles (the larger magnitude of the two tails is shown). Nadal limit for {}° and μ = {}; Prud'homme with α = {}; the EN 14363 Y/Q limit for R ≥ 250 m is 0.8.\n",
+            "### Running safety\n\nForces low-passed at {} Hz, {} m sliding mean every {} m, {} % percentiles (the larger magnitude of the two tails is shown). Nadal limit {}; Prud'homme with α = {}; the EN 14363 Y/Q limit for R ≥ 250 m is 0.8.\n",
             cfg.safety.as_ref().map_or(20.0, |s| s.settings.lowpass_hz),
             cfg.safety.as_ref().map_or(2.0, |s| s.settings.window_m),
             cfg.safety.as_ref().map_or(0.5, |s| s.settings.step_m),
             cfg.safety.as_ref().map_or(99.85, |s| s.settings.percentile),
-            cfg.safety
-                .as_ref()
-                .map_or(70.0, |s| s.settings.flange_angle_deg),
-            cfg.safety.as_ref().map_or(0.36, |s| s.settings.friction),
+            nadal_text(&res.safety),
             cfg.safety
                 .as_ref()
                 .map_or(1.0, |s| s.settings.prudhomme_alpha),
@@ -451,6 +448,35 @@ pub fn write_outputs(
     }
     put("report.md", md)?;
     Ok(written)
+}
+
+/// How Nadal's limit was set: the flange angle and μ of each axle, and where they differ
+/// from the axle's contact element (which stops a run on its own Y/Q limit), both.
+fn nadal_text(axles: &[super::safety::AxleSafety]) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for a in axles {
+        let (mu, beta) = a.nadal_inputs;
+        let mut t = format!("for {beta:.1}° and μ = {mu}");
+        match a.contact {
+            Some(c) if c == a.nadal_inputs => t.push_str(" (the contact element's)"),
+            Some((cmu, cbeta)) => t.push_str(&format!(
+                " (set in the analysis; the contact element has {cbeta:.1}° and μ = {cmu})"
+            )),
+            None => t.push_str(" (defaults: no contact element found for the axle)"),
+        }
+        if !parts.contains(&t) {
+            parts.push(t);
+        }
+    }
+    if parts.len() == 1 {
+        parts.remove(0)
+    } else {
+        axles
+            .iter()
+            .map(|a| format!("{}: {}°, μ = {}", a.label, a.nadal_inputs.1, a.nadal_inputs.0))
+            .collect::<Vec<_>>()
+            .join("; ")
+    }
 }
 
 fn reference_rows(refs: &[ReferenceComparison]) -> Vec<Vec<String>> {

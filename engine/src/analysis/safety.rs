@@ -54,10 +54,12 @@ pub struct SafetySettings {
     pub step_m: f64,
     /// Upper percentile [%] (99.85); the lower one is 100 − this.
     pub percentile: f64,
-    /// Flange angle for Nadal [deg] (70° is typical of S1002).
-    pub flange_angle_deg: f64,
-    /// Wheel–rail friction coefficient for Nadal.
-    pub friction: f64,
+    /// Flange angle for Nadal [deg]; by default that of each axle's wheel–rail element (the
+    /// largest contact angle of its contact table), else 70° (typical of S1002).
+    pub flange_angle_deg: Option<f64>,
+    /// Wheel–rail friction coefficient for Nadal; by default that of each axle's wheel–rail
+    /// element, else 0.36.
+    pub friction: Option<f64>,
     /// Prud'homme factor α (1.0 for passenger coaches).
     pub prudhomme_alpha: f64,
 }
@@ -69,8 +71,8 @@ impl Default for SafetySettings {
             window_m: 2.0,
             step_m: 0.5,
             percentile: 99.85,
-            flange_angle_deg: 70.0,
-            friction: 0.36,
+            flange_angle_deg: None,
+            friction: None,
             prudhomme_alpha: 1.0,
         }
     }
@@ -212,7 +214,16 @@ pub struct AxleSafety {
     /// Limits.
     pub nadal: f64,
     pub prudhomme: f64,
+    /// The friction coefficient and flange angle [deg] of Nadal's limit.
+    pub nadal_inputs: (f64, f64),
+    /// The axle's wheel–rail element's friction coefficient and flange angle [deg], when it
+    /// has one (they differ from `nadal_inputs` only when the settings override them).
+    pub contact: Option<(f64, f64)>,
 }
+
+/// Flange angle [deg] and friction coefficient of Nadal's limit when neither the settings
+/// nor a wheel–rail element give them: 70° is typical of S1002, 0.36 is EN 14363's value.
+pub const NADAL_DEFAULTS: (f64, f64) = (0.36, 70.0);
 
 impl AxleSafety {
     /// Worst (Y/Q) of the two wheels.
@@ -243,7 +254,13 @@ pub fn evaluate_axle(
     fs: f64,
     q0: Option<(f64, f64)>,
     st: &SafetySettings,
+    contact: Option<(f64, f64)>,
 ) -> Result<AxleSafety, Error> {
+    let from_contact = contact.unwrap_or(NADAL_DEFAULTS);
+    let nadal_inputs = (
+        st.friction.unwrap_or(from_contact.0),
+        st.flange_angle_deg.unwrap_or(from_contact.1),
+    );
     let n = distance.len();
     for (name, v) in [
         ("Y left", f.y_left),
@@ -298,8 +315,10 @@ pub fn evaluate_axle(
         q0,
         dq_left,
         dq_right,
-        nadal: nadal_limit(st.flange_angle_deg.to_radians(), st.friction),
+        nadal: nadal_limit(nadal_inputs.1.to_radians(), nadal_inputs.0),
         prudhomme: prudhomme_limit(q0.0 + q0.1, st.prudhomme_alpha),
+        nadal_inputs,
+        contact,
     })
 }
 
@@ -381,6 +400,7 @@ mod tests {
             fs,
             None,
             &st,
+            None,
         )
         .unwrap();
         // the 15 Hz ripple (reduced by the 20 Hz low-pass) is averaged out by the one-period
@@ -391,6 +411,24 @@ mod tests {
         assert_eq!(r.q0, (q, q));
         assert!(r.unloading_max().abs() < 1e-9);
         assert!((r.nadal - 1.2).abs() < 0.005);
+        assert_eq!(r.nadal_inputs, NADAL_DEFAULTS);
+        // a contact element's values are taken unless the settings override them
+        let forces = AxleForces {
+            y_left: &y_left,
+            q_left: &q_left,
+            y_right: &y_right,
+            q_right: &q_right,
+        };
+        let c = evaluate_axle("a", forces, &distance, fs, None, &st, Some((0.4, 68.0))).unwrap();
+        assert_eq!(c.nadal_inputs, (0.4, 68.0));
+        assert!((c.nadal - nadal_limit(68f64.to_radians(), 0.4)).abs() < 1e-12);
+        let over = SafetySettings {
+            friction: Some(0.3),
+            ..SafetySettings::default()
+        };
+        let o = evaluate_axle("a", forces, &distance, fs, None, &over, Some((0.4, 68.0))).unwrap();
+        assert_eq!(o.nadal_inputs, (0.3, 68.0));
+        assert_eq!(o.contact, Some((0.4, 68.0)));
         assert!((r.prudhomme - (10e3 + 100e3 / 3.0)).abs() < 1e-6);
         assert!((r.yq_max() - 0.6).abs() < 0.01);
     }

@@ -366,6 +366,18 @@ fn compile_located(spec: &Spec) -> Result<Model, Error> {
                 }
             }
             let mut cfg = a.value.clone();
+            // Nadal's limit from the same friction and flange angle as the axle's contact:
+            // the element whose channels the axle reads
+            if let Some(sc) = cfg.safety.as_mut() {
+                for axle in &mut sc.axles {
+                    let owner = axle.y_left.rsplitn(3, '.').nth(2).unwrap_or_default();
+                    axle.contact = element_entries
+                        .iter()
+                        .find(|e| e.element.name() == owner)
+                        .and_then(|e| e.element.nadal_parameters())
+                        .map(|(mu, beta)| (mu, beta.to_degrees()));
+                }
+            }
             if let Some(v) = cfg.run_in_s
                 && !(v >= 0.0 && v.is_finite())
             {

@@ -117,6 +117,12 @@ impl ForceElement for WheelRail {
     fn spins_body(&self) -> Option<(BodyId, f64)> {
         Some((self.wheelset, self.spin))
     }
+    fn nadal_parameters(&self) -> Option<(f64, f64)> {
+        Some((
+            self.friction,
+            self.columns.max_gamma[0].min(self.columns.max_gamma[1]),
+        ))
+    }
     fn describe(&self) -> String {
         format!(
             "{} creep, μ = {}, {} normal contact, table y ∈ [{}, {}] mm, V = {} m/s, Ω = {} rad/s{}{}",

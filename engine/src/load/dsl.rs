@@ -887,6 +887,15 @@ impl Lower {
                 stick_stiffness: ex("stick_stiffness")?
                     .ok_or_else(|| missing("stick_stiffness"))?,
             })),
+            "tabulated" if get("force_deflection").is_none() && get("force_velocity").is_none() => {
+                return Err(Error::input(
+                    loc,
+                    format!(
+                        "tabulated element '{}' needs a 'force_deflection' or a 'force_velocity' table",
+                        name.value
+                    ),
+                ));
+            }
             "tabulated" => ElementKindSpec::Tabulated(Box::new(TabulatedSpec {
                 direction: dirn("direction")?.ok_or_else(|| missing("direction"))?,
                 force_deflection: tab("force_deflection", "[deflection, force]")?,

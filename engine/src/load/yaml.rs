@@ -1519,6 +1519,15 @@ impl Ctx {
                 stick_stiffness: ex(&raw.stick_stiffness)
                     .ok_or_else(|| missing("stick_stiffness"))?,
             })),
+            "tabulated" if raw.force_deflection.is_none() && raw.force_velocity.is_none() => {
+                return Err(Error::input(
+                    loc,
+                    format!(
+                        "tabulated element '{}' needs a 'force_deflection' or a 'force_velocity' table",
+                        raw.name.value
+                    ),
+                ));
+            }
             "tabulated" => ElementKindSpec::Tabulated(Box::new(TabulatedSpec {
                 direction: self
                     .direction(raw.direction.as_ref().ok_or_else(|| missing("direction"))?)?,

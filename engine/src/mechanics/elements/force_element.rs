@@ -110,6 +110,12 @@ pub trait ForceElement: fmt::Debug + Send + Sync {
     fn stuck_at_rest(&self) -> Option<(f64, f64)> {
         None
     }
+    /// For a wheel–rail contact: its friction coefficient and the flange angle [rad] (the
+    /// largest contact angle of its table), the inputs of Nadal's limit, so that the safety
+    /// analysis uses the same values as the contact.
+    fn nadal_parameters(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 /// Apply the tension-positive force vector `f` of an element: `−f` on `to`, `+f` on `from`.
