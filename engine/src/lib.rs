@@ -4,6 +4,7 @@
 //! checked, compiled into an immutable model whose equations of motion are assembled
 //! symbolically, integrated by the `solvers` crate and post-processed.
 
+pub mod accuracy;
 pub mod analysis;
 pub mod compare;
 pub mod compile;

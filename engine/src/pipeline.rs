@@ -348,8 +348,12 @@ fn linear_modes_section(model: &Model, out_dir: &Path, modes_path: &mut Option<P
             ) + &model
                 .linearisation_notes()
                 .iter()
-                .map(|n| format!("Note: {n}.\n\n"))
-                .collect::<String>()
+                .fold(String::new(), |mut s, n| {
+                    s.push_str("Note: ");
+                    s.push_str(n);
+                    s.push_str(".\n\n");
+                    s
+                })
         }
         Err(e) => format!("## Linear modes\n\nNot computed: {e}\n\n"),
     }

@@ -174,6 +174,7 @@ fn the_safety_evaluation_at_an_extreme_speed_ends_with_an_error() {
                 y_right: "yr".into(),
                 q_right: "qr".into(),
                 q0: None,
+                contact: None,
             }],
             distance_channel: None,
             speed: Some(speed),

@@ -72,6 +72,10 @@ pub struct RunArgs {
     /// No progress bar and no summary on the terminal
     #[arg(long)]
     pub quiet: bool,
+    /// Rerun at a tenth of the tolerances and report the change of every analysis figure
+    /// (accuracy.md beside the report)
+    #[arg(long)]
+    pub check_accuracy: bool,
     /// Override a model parameter: --set name=value (repeatable)
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -119,6 +123,11 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
         }
     };
     print_warnings(&o.model.warnings);
+    let accuracy = if a.check_accuracy {
+        Some(engine::accuracy::check_accuracy(&opts, &o)?)
+    } else {
+        None
+    };
     if a.quiet {
         return Ok(());
     }
@@ -163,6 +172,33 @@ pub fn run(a: &RunArgs) -> Result<(), Error> {
             pp.files.len()
         );
         println!("report: {}", pp.report_path.display());
+    }
+    if let Some(c) = accuracy {
+        let [(r, at), (r2, at2)] = c.tolerances;
+        let e = engine::accuracy::short_e;
+        println!(
+            "\ntolerance check: the run (rtol {}, atol {}) against a rerun at rtol {}, atol {}:\n",
+            e(r),
+            e(at),
+            e(r2),
+            e(at2)
+        );
+        print!("{}", c.table());
+        let sensitive = c.sensitive();
+        if sensitive.is_empty() {
+            println!(
+                "every figure changes by at most {} %",
+                engine::accuracy::SENSITIVE_PERCENT
+            );
+        } else {
+            println!(
+                "{} of {} figures change by more than {} %: tighten --rtol/--atol for them",
+                sensitive.len(),
+                c.rows.len(),
+                engine::accuracy::SENSITIVE_PERCENT
+            );
+        }
+        println!("tolerance check: {}", c.report_path.display());
     }
     Ok(())
 }

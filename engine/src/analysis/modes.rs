@@ -313,10 +313,10 @@ where
                 break;
             }
             let mid = eval(0.5 * (lo.speed + hi.speed))?;
-            if !unstable(&mid) {
-                lo = mid;
-            } else {
+            if unstable(&mid) {
                 hi = mid;
+            } else {
+                lo = mid;
             }
         }
         // The mode that goes unstable is the least-damped one at the bracket's upper end (its

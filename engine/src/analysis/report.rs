@@ -459,9 +459,12 @@ fn nadal_text(axles: &[super::safety::AxleSafety]) -> String {
         let mut t = format!("for {beta:.1}° and μ = {mu}");
         match a.contact {
             Some(c) if c == a.nadal_inputs => t.push_str(" (the contact element's)"),
-            Some((cmu, cbeta)) => t.push_str(&format!(
-                " (set in the analysis; the contact element has {cbeta:.1}° and μ = {cmu})"
-            )),
+            Some((cmu, cbeta)) => {
+                let _ = write!(
+                    t,
+                    " (set in the analysis; the contact element has {cbeta:.1}° and μ = {cmu})"
+                );
+            }
             None => t.push_str(" (defaults: no contact element found for the axle)"),
         }
         if !parts.contains(&t) {
@@ -473,7 +476,12 @@ fn nadal_text(axles: &[super::safety::AxleSafety]) -> String {
     } else {
         axles
             .iter()
-            .map(|a| format!("{}: {}°, μ = {}", a.label, a.nadal_inputs.1, a.nadal_inputs.0))
+            .map(|a| {
+                format!(
+                    "{}: {}°, μ = {}",
+                    a.label, a.nadal_inputs.1, a.nadal_inputs.0
+                )
+            })
             .collect::<Vec<_>>()
             .join("; ")
     }
