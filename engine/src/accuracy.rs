@@ -242,10 +242,8 @@ mod tests {
 
     #[test]
     fn change_is_relative_to_the_larger_magnitude() {
-        assert_eq!(
-            AccuracyCheck::change_percent(1.0, Some(1.01)),
-            Some(100.0 * 0.01 / 1.01)
-        );
+        let c = AccuracyCheck::change_percent(1.0, Some(1.01)).unwrap();
+        assert!((c - 100.0 * 0.01 / 1.01).abs() < 1e-12, "{c}");
         assert_eq!(AccuracyCheck::change_percent(0.0, Some(0.0)), None);
         assert_eq!(AccuracyCheck::change_percent(1.0, None), None);
         assert_eq!(short_e(1.0000000000000002e-6), "1e-6");
