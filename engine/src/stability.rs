@@ -32,8 +32,8 @@ use std::fmt::Write as _;
 use faer::Mat;
 
 use crate::analysis::modes::{
-    Mode, ScanOptions, ScanPoint, StabilityScan, compute_modes, critical_speed_scan, least_damped,
-    nearest_in_frequency,
+    Mode, ScanOptions, ScanPoint, StabilityScan, critical_speed_scan, least_damped,
+    modes_over_first, nearest_in_frequency,
 };
 use crate::diag::{Error, Location};
 use crate::model::Model;
@@ -48,10 +48,12 @@ pub struct Linearisation {
     pub state: Vec<f64>,
     /// Newton iterations of the static equilibrium.
     pub iterations: usize,
-    /// The dense state matrix A = ∂f/∂y.
+    /// The dense state matrix A = ∂f/∂y, without the states of stuck friction (substituted
+    /// out: [`eliminate_stuck_states`]); with other element states, ordered as [positions,
+    /// element states, velocities].
     pub a: Mat<f64>,
-    /// The names used for mode shapes: the DOF names when the state is [q; q̇], every state
-    /// name when elements add internal states.
+    /// The names used for mode shapes: the DOF names when the state is [q; q̇]; the positions'
+    /// and element states' names, in the order of `a`, when elements add states.
     pub names: Vec<String>,
 }
 
@@ -114,7 +116,11 @@ fn eliminate_stuck_states(model: &Model, mut a: Mat<f64>) -> (Mat<f64>, Vec<Stri
     };
     let removed: Vec<usize> = (2 * n..ns).filter(|&s| integrator(s)).collect();
     if removed.is_empty() {
-        return (a, mode_names(model));
+        if model.internal.is_empty() {
+            return (a, mode_names(model));
+        }
+        let all: Vec<usize> = (0..ns).collect();
+        return order_for_shapes(model, &a, &all);
     }
     for &s in &removed {
         let g: Vec<f64> = (0..n).map(|j| a[(s, n + j)]).collect();
@@ -129,12 +135,30 @@ fn eliminate_stuck_states(model: &Model, mut a: Mat<f64>) -> (Mat<f64>, Vec<Stri
     }
     let kept: Vec<usize> = (0..ns).filter(|i| !removed.contains(i)).collect();
     let reduced = Mat::<f64>::from_fn(kept.len(), kept.len(), |i, j| a[(kept[i], kept[j])]);
-    let names = if kept.len() == 2 * n {
-        model.dofs.iter().map(|d| d.name.clone()).collect()
-    } else {
-        kept.iter().map(|&i| model.state_name(i)).collect()
-    };
-    (reduced, names)
+    if kept.len() == 2 * n {
+        return (reduced, model.dofs.iter().map(|d| d.name.clone()).collect());
+    }
+    order_for_shapes(model, &reduced, &kept)
+}
+
+/// With element states left (series dampers, air-spring reservoirs), the state matrix
+/// reordered as [positions, element states, velocities], with names for the first two: the
+/// mode shapes then compare displacements (m, rad) with element deflections (m), not with
+/// velocities, whose size grows with the frequency.
+fn order_for_shapes(model: &Model, a: &Mat<f64>, states: &[usize]) -> (Mat<f64>, Vec<String>) {
+    let n = model.ndof();
+    let order: Vec<usize> = (0..states.len())
+        .filter(|&k| states[k] < n)
+        .chain((0..states.len()).filter(|&k| states[k] >= 2 * n))
+        .chain((0..states.len()).filter(|&k| (n..2 * n).contains(&states[k])))
+        .collect();
+    let m = Mat::<f64>::from_fn(order.len(), order.len(), |i, j| a[(order[i], order[j])]);
+    let names = order
+        .iter()
+        .take_while(|&&k| !(n..2 * n).contains(&states[k]))
+        .map(|&k| model.state_name(states[k]))
+        .collect();
+    (m, names)
 }
 
 /// The linear modes of a model at its running speed, on the ideal tangent track.
@@ -162,7 +186,7 @@ pub fn linear_modes(model: &Model) -> Result<LinearModes, Error> {
 
 /// The eigen-modes of a linearisation, sorted by natural frequency.
 pub fn modes_of(lin: &Linearisation) -> Result<Vec<Mode>, Error> {
-    compute_modes(lin.a.as_ref(), &lin.names)
+    modes_over_first(lin.a.as_ref(), &lin.names)
 }
 
 /// A CSV cell, quoted when it holds a comma, a quote or a line break.

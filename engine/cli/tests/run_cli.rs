@@ -49,13 +49,23 @@ fn check_accuracy_compares_every_figure_with_a_tighter_rerun() {
     );
     let md = std::fs::read_to_string(out.join("accuracy.md")).unwrap();
     // 4 spectra × (peak, RMS) + 2 comfort points × 3 + 2 axles × 3
-    let rows = md.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| figure")).count();
+    let rows = md
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| figure"))
+        .count();
     assert_eq!(rows, 20, "{md}");
-    for figure in ["front.ws: (Y/Q) max", "floor front: N_MV", "floor_front_az: RMS"] {
+    for figure in [
+        "front.ws: (Y/Q) max",
+        "floor front: N_MV",
+        "floor_front_az: RMS",
+    ] {
         assert!(md.contains(figure), "{figure} missing:\n{md}");
     }
     assert!(out.join("accuracy_check").join("channels.csv").is_file());
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("12 elements with dry friction"), "{report}");
-    assert!(report.contains("and μ = 0.36 (the contact element's)"), "{report}");
+    assert!(
+        report.contains("and μ = 0.36 (the contact element's)"),
+        "{report}"
+    );
 }

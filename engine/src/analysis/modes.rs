@@ -109,15 +109,30 @@ pub fn compute_modes(a: MatRef<'_, f64>, names: &[String]) -> Result<Vec<Mode>, 
             a.ncols()
         )));
     }
-    let considered = if names.len() == n || 2 * names.len() == n {
-        names.len()
-    } else {
+    if names.len() != n && 2 * names.len() != n {
         return Err(Error::Numerical(format!(
             "{} coordinate names for a state of size {n} (expected {n} or {})",
             names.len(),
             n / 2
         )));
-    };
+    }
+    modes_over_first(a, names)
+}
+
+/// The modes of `a` with shapes over its first `names.len()` states (0 < len ≤ n): as
+/// [`compute_modes`], for a state ordered with the coordinates to show first (positions,
+/// then element states, with the velocities last).
+pub fn modes_over_first(a: MatRef<'_, f64>, names: &[String]) -> Result<Vec<Mode>, Error> {
+    let n = a.nrows();
+    if a.ncols() != n || n == 0 || names.is_empty() || names.len() > n {
+        return Err(Error::Numerical(format!(
+            "{} coordinate names for a {}×{} state matrix",
+            names.len(),
+            a.nrows(),
+            a.ncols()
+        )));
+    }
+    let considered = names.len();
     if let Some((i, j)) = (0..n)
         .flat_map(|i| (0..n).map(move |j| (i, j)))
         .find(|&(i, j)| !a[(i, j)].is_finite())
