@@ -35,7 +35,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             for _ in 0..27 {
                 let p = welch(&lp.filtfilt(&x), fs, &cfg).unwrap();
-                std::hint::black_box(find_peaks(&p, 0.5, 10.0, 3));
+                std::hint::black_box(find_peaks(&p, 0.5, 10.0, 3, 0.3));
             }
         });
     });

@@ -160,8 +160,13 @@ pub struct AnalysisConfig {
     /// How many peaks per channel are reported …
     pub peak_count: usize,
     /// … keeping only those at least this fraction of the strongest one (0.01: −20 dB),
-    /// so that ripples of the noise floor are not listed as peaks.
+    /// so that ripples of the noise floor are not listed as peaks …
     pub peak_min_relative: f64,
+    /// … and only those at least this prominent [decades of the PSD]: the rise of a peak
+    /// above the higher of the valleys that separate it from higher parts of the spectrum.
+    /// Default 0.3 (a factor 2): above the bin-to-bin scatter of a Welch estimate of about
+    /// ten segments, so that a broad hump with ripples on it is one peak, not several.
+    pub peak_prominence: f64,
     /// PSD figures; empty = one figure per analysed channel.
     pub plots: Vec<PsdPlotConfig>,
     /// Floor points for Sperling and EN 12299.
@@ -192,6 +197,7 @@ impl Default for AnalysisConfig {
             peak_max_hz: None,
             peak_count: 3,
             peak_min_relative: 0.01,
+            peak_prominence: psd::DEFAULT_PEAK_PROMINENCE,
             plots: Vec::new(),
             comfort: Vec::new(),
             wb_variant: WbVariant::default(),
@@ -317,6 +323,15 @@ impl AnalysisConfig {
                 format!(
                     "peak_min_hz must be a non-negative frequency in Hz (found {})",
                     self.peak_min_hz
+                ),
+            ));
+        }
+        if !(self.peak_prominence >= 0.0 && self.peak_prominence.is_finite()) {
+            return Err((
+                vec!["peak_prominence"],
+                format!(
+                    "peak_prominence must be a non-negative number of decades (found {})",
+                    self.peak_prominence
                 ),
             ));
         }
@@ -725,7 +740,7 @@ pub fn analyze(ch: &Channels, cfg: &AnalysisConfig) -> Result<AnalysisResults, E
             .get(&ch.names[i])
             .copied()
             .unwrap_or(cfg.peak_min_hz);
-        let mut peaks = psd::find_peaks(&psd, fmin, peak_max, cfg.peak_count);
+        let mut peaks = psd::find_peaks(&psd, fmin, peak_max, cfg.peak_count, cfg.peak_prominence);
         let strongest = peaks.first().map_or(0.0, |p| p.density);
         peaks.retain(|p| p.density >= cfg.peak_min_relative * strongest);
         spectra.push(ChannelSpectrum {

@@ -3,7 +3,8 @@
 //! What it does: splits a uniformly sampled signal into overlapping segments, detrends and
 //! windows each, averages the squared FFT magnitudes and scales the result to a **one-sided**
 //! PSD in (unit)²/Hz such that Σ S(f_k) Δf equals the mean square of the detrended signal
-//! (Parseval). Then finds local maxima above a lower frequency limit, refined between bins by a
+//! (Parseval). Then finds local maxima above a lower frequency limit that are prominent enough
+//! (topographic prominence in decades of the PSD, [`prominence`]), refined between bins by a
 //! parabola through the logarithm of the three bins around the maximum.
 //!
 //! What it does not do: filtering (see [`super::signal`]), cross spectra, or confidence bands.
@@ -246,16 +247,64 @@ pub struct Peak {
     pub density: f64,
     /// Index of the bin holding the local maximum.
     pub bin: usize,
+    /// Topographic prominence [decades of the PSD]: how far the peak rises above the higher
+    /// of the two lowest points that separate it from higher parts of the spectrum
+    /// ([`prominence`]).
+    pub prominence: f64,
 }
 
-/// Local maxima of the PSD with f_min < f ≤ f_max, the strongest first, at most `count`.
+/// Default of the least prominence of a reported peak [decades]: 0.3, a factor 2 in PSD.
+///
+/// Why 0.3: a Welch estimate averaged over K segments scatters from bin to bin by about
+/// 1/√K in relative terms (K ≈ 10 for the 10 s segments of a one-minute record: ±0.14
+/// decades), so the ripples on a broad hump rise and fall by up to about 0.25 decades;
+/// resonances rise well above that (0.5 to 4 decades on the spectra of a coach's wheelsets,
+/// bogies and car body). A factor 2 keeps one peak per hump and every resonance.
+pub const DEFAULT_PEAK_PROMINENCE: f64 = 0.3;
+
+/// Topographic prominence of the local maximum at bin `k`, in decades of the PSD.
+///
+/// From the peak, walk left and right until the spectrum rises above the peak (or the
+/// spectrum ends, the DC bin left out); the lowest value passed on each side is that side's
+/// base. The prominence is log10(peak / higher base): a ripple on a hump sees the hump's
+/// top on one side within a fraction of a decade and has a small prominence; the top of the
+/// hump sees the valleys either side and has a large one. Zero bins count as 1e-300.
+pub fn prominence(psd: &Psd, k: usize) -> f64 {
+    let s = &psd.density;
+    let lg = |v: f64| v.max(1e-300).log10();
+    let top = lg(s[k]);
+    let side = |iter: &mut dyn Iterator<Item = usize>| -> f64 {
+        let mut base = top;
+        for j in iter {
+            let v = lg(s[j]);
+            if v > top {
+                break;
+            }
+            base = base.min(v);
+        }
+        base
+    };
+    let left = side(&mut (1..k).rev());
+    let right = side(&mut (k + 1..s.len()));
+    top - left.max(right)
+}
+
+/// Local maxima of the PSD with f_min < f ≤ f_max, the strongest first, at most `count`,
+/// each at least `min_prominence` decades prominent ([`prominence`]; 0 keeps every local
+/// maximum, [`DEFAULT_PEAK_PROMINENCE`] is the analysis' default).
 ///
 /// A bin is a local maximum when it exceeds both neighbours; bins at the edges of the
 /// [f_min, f_max] window are not peaks (a spectrum falling from f_min has no peak there —
 /// this is how the lowest, curve-induced peak of the measurements of Touati et al. 2018 is ignored). The
 /// frequency is refined by a parabola through ln S at the three bins (exact for a Gaussian
 /// lobe, a close model of the Hann main lobe).
-pub fn find_peaks(psd: &Psd, f_min: f64, f_max: f64, count: usize) -> Vec<Peak> {
+pub fn find_peaks(
+    psd: &Psd,
+    f_min: f64,
+    f_max: f64,
+    count: usize,
+    min_prominence: f64,
+) -> Vec<Peak> {
     let s = &psd.density;
     let f = &psd.frequency;
     let df = psd.resolution();
@@ -263,7 +312,9 @@ pub fn find_peaks(psd: &Psd, f_min: f64, f_max: f64, count: usize) -> Vec<Peak> 
         .filter(|&k| f[k] > f_min && f[k] <= f_max)
         .filter(|&k| f[k - 1] >= f_min || f_min <= 0.0)
         .filter(|&k| s[k] > s[k - 1] && s[k] >= s[k + 1] && s[k] > 0.0)
-        .map(|k| {
+        .map(|k| (k, prominence(psd, k)))
+        .filter(|&(_, p)| p >= min_prominence)
+        .map(|(k, prominence)| {
             let (a, b, c) = (s[k - 1], s[k], s[k + 1]);
             if a > 0.0 && c > 0.0 {
                 let (la, lb, lc) = (a.ln(), b.ln(), c.ln());
@@ -277,12 +328,14 @@ pub fn find_peaks(psd: &Psd, f_min: f64, f_max: f64, count: usize) -> Vec<Peak> 
                     frequency: f[k] + delta * df,
                     density: (lb - 0.25 * (la - lc) * delta).exp(),
                     bin: k,
+                    prominence,
                 }
             } else {
                 Peak {
                     frequency: f[k],
                     density: b,
                     bin: k,
+                    prominence,
                 }
             }
         })
@@ -319,7 +372,7 @@ mod tests {
         assert!((power / expect - 1.0).abs() < 5e-3, "{power} vs {expect}");
         let band = psd.band_power(f0 - 0.5, f0 + 0.5);
         assert!((band / expect - 1.0).abs() < 5e-3, "{band} vs {expect}");
-        let peaks = find_peaks(&psd, 1.0, 10.0, 3);
+        let peaks = find_peaks(&psd, 1.0, 10.0, 3, 0.0);
         // Gaussian interpolation on a Hann lobe: error well under 0.05 bins (0.005 Hz)
         assert!((peaks[0].frequency - f0).abs() < 0.005, "{:?}", peaks[0]);
     }
@@ -371,12 +424,75 @@ mod tests {
             .map(|((a, b), c)| a + b + c)
             .collect();
         let psd = welch(&x, fs, &WelchConfig::default()).unwrap();
-        let all = find_peaks(&psd, 0.0, 10.0, 10);
+        let all = find_peaks(&psd, 0.0, 10.0, 10, DEFAULT_PEAK_PROMINENCE);
         assert!((all[0].frequency - 0.6).abs() < 0.01);
-        let above = find_peaks(&psd, 1.0, 10.0, 2);
+        let above = find_peaks(&psd, 1.0, 10.0, 2, DEFAULT_PEAK_PROMINENCE);
         assert_eq!(above.len(), 2);
         assert!((above[0].frequency - 1.2).abs() < 0.01, "{above:?}");
         assert!((above[1].frequency - 4.3).abs() < 0.01, "{above:?}");
+    }
+
+    /// A PSD given bin by bin, at 0.1 Hz resolution.
+    fn spectrum(f: impl Fn(f64) -> f64) -> Psd {
+        let frequency: Vec<f64> = (0..=200).map(|k| 0.1 * f64::from(k)).collect();
+        Psd {
+            density: frequency.iter().map(|&x| f(x)).collect(),
+            frequency,
+            nperseg: 2000,
+            nsegments: 10,
+            fs: 200.0,
+        }
+    }
+
+    /// One broad hump (a resonance at 8 Hz, 2 Hz wide) with ripples of ±20 % every 0.3 Hz
+    /// on it, over a floor: one peak, near the hump's top. Without the prominence criterion
+    /// the ripples are several peaks.
+    #[test]
+    fn a_broad_hump_with_ripples_is_one_peak() {
+        let psd = spectrum(|f| {
+            let hump = 1e-2 / (1.0 + ((f - 8.0) / 1.0).powi(2));
+            hump * (1.0 + 0.2 * (2.0 * PI * f / 0.3).sin()) + 1e-6
+        });
+        let all = find_peaks(&psd, 0.5, 20.0, 10, 0.0);
+        assert!(all.len() >= 3, "{all:?}");
+        let peaks = find_peaks(&psd, 0.5, 20.0, 10, DEFAULT_PEAK_PROMINENCE);
+        assert_eq!(peaks.len(), 1, "{peaks:?}");
+        assert!((peaks[0].frequency - 8.0).abs() < 0.4, "{peaks:?}");
+        assert!(peaks[0].prominence > 1.5, "{peaks:?}");
+        // every ripple but the top is less prominent than the default
+        assert!(
+            all.iter()
+                .filter(|p| p.bin != peaks[0].bin)
+                .all(|p| p.prominence < DEFAULT_PEAK_PROMINENCE),
+            "{all:?}"
+        );
+    }
+
+    /// Two resonances a decade apart in frequency, with a valley between them, are two
+    /// peaks, each with its prominence above its own valley; the weaker is still found.
+    #[test]
+    fn two_separated_peaks_are_two_peaks() {
+        let psd = spectrum(|f| {
+            1e-2 / (1.0 + ((f - 1.2) / 0.15).powi(2))
+                + 2e-4 / (1.0 + ((f - 9.0) / 0.5).powi(2))
+                + 1e-6
+        });
+        let peaks = find_peaks(&psd, 0.5, 20.0, 10, DEFAULT_PEAK_PROMINENCE);
+        assert_eq!(peaks.len(), 2, "{peaks:?}");
+        assert!((peaks[0].frequency - 1.2).abs() < 0.05, "{peaks:?}");
+        assert!((peaks[1].frequency - 9.0).abs() < 0.05, "{peaks:?}");
+        // the weaker peak rises about log10(2e-4 / valley) above the valley before it
+        let valley = (20..85)
+            .map(|k| psd.density[k])
+            .fold(f64::INFINITY, f64::min);
+        let expect = (psd.density[peaks[1].bin] / valley).log10();
+        assert!(
+            (peaks[1].prominence - expect).abs() < 1e-9,
+            "{peaks:?} {expect}"
+        );
+        // a criterion above that prominence drops it, and keeps the strong one
+        let strict = find_peaks(&psd, 0.5, 20.0, 10, expect + 0.01);
+        assert_eq!(strict.len(), 1, "{strict:?}");
     }
 
     #[test]
