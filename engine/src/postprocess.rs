@@ -26,7 +26,10 @@ pub struct PostProcessed {
 }
 
 /// The configuration as the run uses it: the model's section, with the running speed filled in
-/// for the safety evaluation's travelled distance when the section gives neither.
+/// for the safety evaluation's travelled distance when the section gives neither, for the
+/// time plots' distance axis, and the flange clearance of each wheel–rail contact's wheelset
+/// for the channels of its lateral displacement (`<wheelset>.y`, `<contact>.y_rel`) that
+/// the section does not give.
 pub fn effective_config(model: &Model) -> Option<AnalysisConfig> {
     let mut cfg = model.analysis.clone()?;
     if let Some(s) = &mut cfg.safety
@@ -34,6 +37,24 @@ pub fn effective_config(model: &Model) -> Option<AnalysisConfig> {
         && s.speed.is_none()
     {
         s.speed = Some(model.speed);
+    }
+    if cfg.speed.is_none() && model.speed > 0.0 && model.speed.is_finite() {
+        cfg.speed = Some(model.speed);
+    }
+    for e in &model.elements {
+        let Some((ws, clearance)) = e.element.flange_clearance() else {
+            continue;
+        };
+        let body = model.bodies.iter().find(|b| b.id == ws).map(|b| &b.name);
+        let names = [
+            body.map(|b| format!("{b}.y")),
+            Some(format!("{}.y_rel", e.element.name())),
+        ];
+        for n in names.into_iter().flatten() {
+            if model.channels.iter().any(|c| c.name == n) {
+                cfg.flange_clearance.entry(n).or_insert(clearance);
+            }
+        }
     }
     Some(cfg)
 }

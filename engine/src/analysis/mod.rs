@@ -21,6 +21,7 @@ pub mod comfort;
 pub mod modes;
 pub mod psd;
 pub mod report;
+pub mod report_html;
 pub mod safety;
 pub mod signal;
 
@@ -177,6 +178,14 @@ pub struct AnalysisConfig {
     pub safety: Option<SafetyConfig>,
     /// Time-history figures (written by `engine run` and `engine analyze`).
     pub time_plots: Vec<TimePlotConfig>,
+    /// Running speed [m/s]: the time plots get the distance run, V·t, as a second axis.
+    /// `engine run` gives the model's speed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+    /// Flange clearance [m] by channel of a wheelset's lateral displacement: the time plots
+    /// showing the channel draw ± the clearance. `engine run` gives it, from each wheel–rail
+    /// contact's table, for the lateral displacement of its wheelset and relative to the track.
+    pub flange_clearance: BTreeMap<String, f64>,
     /// Published peak frequencies to compare with.
     pub references: Vec<PeakReference>,
     /// Remarks the model's author wants in the report (how the model differs from the
@@ -203,6 +212,8 @@ impl Default for AnalysisConfig {
             wb_variant: WbVariant::default(),
             safety: None,
             time_plots: Vec::new(),
+            speed: None,
+            flange_clearance: BTreeMap::new(),
             references: Vec::new(),
             report_notes: Vec::new(),
         }
@@ -218,6 +229,9 @@ impl AnalysisConfig {
         }
         for c in self.peak_min_hz_by_channel.keys() {
             out.push((c, "peak_min_hz_by_channel".into()));
+        }
+        for c in self.flange_clearance.keys() {
+            out.push((c, "flange_clearance".into()));
         }
         for p in &self.plots {
             for c in &p.channels {
@@ -341,6 +355,20 @@ impl AnalysisConfig {
             return Err((
                 vec!["peak_max_hz"],
                 format!("peak_max_hz must be a positive frequency in Hz (found {f})"),
+            ));
+        }
+        if let Some(v) = self.speed
+            && !positive(v)
+        {
+            return Err((
+                vec!["speed"],
+                format!("speed must be a positive speed in m/s (found {v})"),
+            ));
+        }
+        if let Some((c, v)) = self.flange_clearance.iter().find(|(_, v)| !positive(**v)) {
+            return Err((
+                vec!["flange_clearance"],
+                format!("flange_clearance of '{c}' must be a positive length in m (found {v})"),
             ));
         }
         if let Some(v) = self.safety.as_ref().and_then(|s| s.speed)

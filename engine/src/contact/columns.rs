@@ -215,6 +215,34 @@ impl PackedColumns {
 }
 
 impl TableColumns {
+    /// The flange clearance [m]: the smaller lateral displacement, to either side, at which
+    /// the wheel on that side has its contact on the flange, taken as its contact angle
+    /// reaching half the table's largest (the flange angle). `None` when neither wheel gets
+    /// there within the table.
+    pub fn flange_clearance(&self) -> Option<f64> {
+        use crate::expr::TableFn as _;
+        use crate::expr::graph::TableKind;
+        const STEP: f64 = 1e-5;
+        let side = |k: usize, sign: f64| -> Option<f64> {
+            let limit = if sign > 0.0 {
+                self.y_range.1
+            } else {
+                -self.y_range.0
+            };
+            let half = 0.5 * self.max_gamma[k];
+            if !(half > 0.0) {
+                return None;
+            }
+            let n = (limit / STEP).floor().max(0.0) as usize;
+            (0..=n)
+                .map(|i| i as f64 * STEP)
+                .find(|y| self.gamma[k].eval(sign * y, TableKind::Value) >= half)
+        };
+        match (side(0, 1.0), side(1, -1.0)) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
     /// The mean rolling radius of the two contacts with the wheelset centred on the ideal
     /// track (y = 0) [m]: the radius at which it rolls without longitudinal creepage.
     pub fn centred_rolling_radius(&self) -> f64 {

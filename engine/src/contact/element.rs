@@ -117,6 +117,9 @@ impl ForceElement for WheelRail {
     fn spins_body(&self) -> Option<(BodyId, f64)> {
         Some((self.wheelset, self.spin))
     }
+    fn flange_clearance(&self) -> Option<(BodyId, f64)> {
+        self.columns.flange_clearance().map(|c| (self.wheelset, c))
+    }
     fn describe(&self) -> String {
         format!(
             "{} creep, μ = {}, {} normal contact, table y ∈ [{}, {}] mm, V = {} m/s, Ω = {} rad/s{}{}",

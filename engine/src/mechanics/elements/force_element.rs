@@ -104,6 +104,11 @@ pub trait ForceElement: fmt::Debug + Send + Sync {
     fn spins_body(&self) -> Option<(crate::mechanics::BodyId, f64)> {
         None
     }
+    /// The wheelset whose lateral play this element knows, with the flange clearance [m]
+    /// (a wheel–rail contact, from its contact table), for the report's plots.
+    fn flange_clearance(&self) -> Option<(crate::mechanics::BodyId, f64)> {
+        None
+    }
 }
 
 /// Apply the tension-positive force vector `f` of an element: `−f` on `to`, `+f` on `from`.
