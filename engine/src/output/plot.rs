@@ -307,13 +307,17 @@ impl Plot {
         let mut placed: Vec<Rect> = Vec::new();
         let tags = self.place_tags(&frame, &area, &paths, &mut placed);
         let labels = self.place_annotations(&frame, &area, &paths, &mut placed);
+        let shade_texts = self.place_shade_texts(&frame, &area, &paths, &mut placed);
         let legend = self.legend_entries();
         let legend_box = legend_size(&legend);
         let corner = legend_box.and_then(|(lw, lh)| {
             corners(&area, lw, lh).into_iter().find(|r| {
-                !placed.iter().any(|p| p.overlaps(r))
-                    && !paths.iter().any(|pts| polyline_hits(pts, r))
-                    && !self.hline_hits(&frame, r)
+                // a few pixels of air around the legend box
+                let m = r.grown(4.0);
+                !placed.iter().any(|p| p.overlaps(&m))
+                    && !paths.iter().any(|pts| polyline_hits(pts, &m))
+                    && !self.hline_hits(&frame, &m)
+                    && !self.vline_hits(&frame, &m)
             })
         });
         // no free corner: the legend goes below the plot area, in rows
@@ -347,16 +351,16 @@ impl Plot {
                     r##"<rect x="{a:.2}" y="{mt}" width="{:.2}" height="{ph}" fill="#f0f0f0"/>"##,
                     b - a
                 );
-                if !sh.text.is_empty() && text_width(&sh.text, FONT_SMALL) + 8.0 < b - a {
-                    let _ = write!(
-                        s,
-                        r##"<text x="{:.2}" y="{:.2}" text-anchor="middle" font-size="{FONT_SMALL}" fill="#777">{}</text>"##,
-                        0.5 * (a + b),
-                        mt + ph - 8.0,
-                        esc(&sh.text)
-                    );
-                }
             }
+        }
+        for (r, text) in &shade_texts {
+            let _ = write!(
+                s,
+                r##"<text x="{:.2}" y="{:.2}" text-anchor="middle" font-size="{FONT_SMALL}" fill="#777">{}</text>"##,
+                r.x + 0.5 * r.w,
+                r.y + r.h - 3.5,
+                esc(text)
+            );
         }
         // grid and ticks
         let x_labels = frame.xa.labelled_ticks();
@@ -589,6 +593,57 @@ impl Plot {
                     dash: Some(l.dash.clone()),
                     marker: false,
                 });
+            }
+        }
+        out
+    }
+
+    fn vline_hits(&self, frame: &Frame, r: &Rect) -> bool {
+        self.vlines.iter().any(|l| {
+            frame.xa.contains(l.at) && {
+                let x = frame.px(l.at);
+                x >= r.x && x <= r.x + r.w
+            }
+        })
+    }
+
+    /// The texts of the shaded intervals: at the bottom of the interval, else at its top,
+    /// where they cover no data and nothing placed; left out where there is no such place.
+    fn place_shade_texts(
+        &self,
+        frame: &Frame,
+        area: &Rect,
+        paths: &[Vec<(f64, f64)>],
+        placed: &mut Vec<Rect>,
+    ) -> Vec<(Rect, String)> {
+        let mut out = Vec::new();
+        let hgt = FONT_SMALL + 5.0;
+        for sh in &self.shades {
+            if sh.text.is_empty() {
+                continue;
+            }
+            let a = frame.px_clamped(sh.lo.max(frame.xa.lo));
+            let b = frame.px_clamped(sh.hi.min(frame.xa.hi));
+            let tw = text_width(&sh.text, FONT_SMALL) + 4.0;
+            if tw + 6.0 > b - a {
+                continue;
+            }
+            let x = 0.5 * (a + b) - 0.5 * tw;
+            let found = [area.y + area.h - hgt - 3.0, area.y + 3.0]
+                .into_iter()
+                .map(|y| Rect {
+                    x,
+                    y,
+                    w: tw,
+                    h: hgt,
+                })
+                .find(|r| {
+                    !placed.iter().any(|p| p.overlaps(r))
+                        && !paths.iter().any(|p| polyline_hits(p, r))
+                });
+            if let Some(r) = found {
+                placed.push(r);
+                out.push((r, sh.text.clone()));
             }
         }
         out
@@ -945,6 +1000,14 @@ struct Rect {
 }
 
 impl Rect {
+    fn grown(&self, m: f64) -> Rect {
+        Rect {
+            x: self.x - m,
+            y: self.y - m,
+            w: self.w + 2.0 * m,
+            h: self.h + 2.0 * m,
+        }
+    }
     fn overlaps(&self, o: &Rect) -> bool {
         self.x < o.x + o.w && o.x < self.x + self.w && self.y < o.y + o.h && o.y < self.y + self.h
     }
