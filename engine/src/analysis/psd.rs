@@ -310,7 +310,8 @@ pub fn find_peaks(
     let df = psd.resolution();
     let mut peaks: Vec<Peak> = (1..s.len().saturating_sub(1))
         .filter(|&k| f[k] > f_min && f[k] <= f_max)
-        .filter(|&k| f[k - 1] >= f_min || f_min <= 0.0)
+        // a bin within rounding of the limit (0.49999999999999994 for 0.5) is on it
+        .filter(|&k| f[k - 1] >= f_min - 1e-6 * df || f_min <= 0.0)
         .filter(|&k| s[k] > s[k - 1] && s[k] >= s[k + 1] && s[k] > 0.0)
         .map(|k| (k, prominence(psd, k)))
         .filter(|&(_, p)| p >= min_prominence)
@@ -493,6 +494,21 @@ mod tests {
         // a criterion above that prominence drops it, and keeps the strong one
         let strict = find_peaks(&psd, 0.5, 20.0, 10, expect + 0.01);
         assert_eq!(strict.len(), 1, "{strict:?}");
+    }
+
+    /// The bin next to the lower limit, computed a rounding error below it (k fs / n with a
+    /// sampling rate read from a file), still counts as inside: the peak just above the
+    /// limit is found.
+    #[test]
+    fn a_peak_next_to_the_lower_limit_is_found_despite_rounding() {
+        let mut psd = spectrum(|f| 1e-2 / (1.0 + ((f - 0.6) / 0.1).powi(2)) + 1e-5);
+        psd.frequency[5] = 0.49999999999999994;
+        let peaks = find_peaks(&psd, 0.5, 10.0, 3, DEFAULT_PEAK_PROMINENCE);
+        assert_eq!(peaks.len(), 1, "{peaks:?}");
+        assert_eq!(peaks[0].bin, 6);
+        // a bin a tenth of a bin below the limit is outside: no peak at the edge
+        psd.frequency[5] = 0.49;
+        assert!(find_peaks(&psd, 0.5, 10.0, 3, 0.0).is_empty());
     }
 
     #[test]
