@@ -228,8 +228,8 @@ const REFERENCE_STYLES: [(&str, &str); 4] = [
     ("#7f5fbf", "5,5"),
 ];
 
-/// Fold the names of the references of `channels` into one list, in order of appearance.
-fn reference_names<'a>(refs: &'a [ReferenceComparison]) -> Vec<&'a str> {
+/// The names of the references, each once, in order of appearance.
+fn reference_names(refs: &[ReferenceComparison]) -> Vec<&str> {
     let mut names: Vec<&str> = Vec::new();
     for r in refs {
         for (n, _) in &r.values {
@@ -847,7 +847,7 @@ pub fn write_outputs(
             .collect();
         md.push_str(&markdown_table(
             &[
-                "channel", "quantity", "unit", "mean", "RMS", "σ", "max |x|", "min", "max",
+                "channel", "quantity", "unit", "mean", "RMS", "σ", "max abs", "min", "max",
             ],
             &rows,
         ));
@@ -895,7 +895,10 @@ pub fn write_outputs(
             .or_else(|| {
                 // a figure the caller's sections name, written beside the report
                 let p = dir.join(src);
-                (src.ends_with(".svg") && !src.contains(['/', '\\']))
+                let svg = Path::new(src)
+                    .extension()
+                    .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+                (svg && !src.contains(['/', '\\']))
                     .then(|| std::fs::read_to_string(p).ok())
                     .flatten()
             })

@@ -307,7 +307,6 @@ impl Plot {
         let mut placed: Vec<Rect> = Vec::new();
         let tags = self.place_tags(&frame, &area, &paths, &mut placed);
         let labels = self.place_annotations(&frame, &area, &paths, &mut placed);
-        let shade_texts = self.place_shade_texts(&frame, &area, &paths, &mut placed);
         let legend = self.legend_entries();
         let legend_box = legend_size(&legend);
         let corner = legend_box.and_then(|(lw, lh)| {
@@ -320,6 +319,11 @@ impl Plot {
                     && !self.vline_hits(&frame, &m)
             })
         });
+        // the shade texts last: they give way to the legend
+        if let Some(r) = corner {
+            placed.push(r);
+        }
+        let shade_texts = self.place_shade_texts(&frame, &area, &paths, &mut placed);
         // no free corner: the legend goes below the plot area, in rows
         let below: Vec<Vec<usize>> = match (legend_box, corner) {
             (Some(_), None) => legend_rows(&legend, w - 2.0 * 20.0),
@@ -352,15 +356,6 @@ impl Plot {
                     b - a
                 );
             }
-        }
-        for (r, text) in &shade_texts {
-            let _ = write!(
-                s,
-                r##"<text x="{:.2}" y="{:.2}" text-anchor="middle" font-size="{FONT_SMALL}" fill="#777">{}</text>"##,
-                r.x + 0.5 * r.w,
-                r.y + r.h - 3.5,
-                esc(text)
-            );
         }
         // grid and ticks
         let x_labels = frame.xa.labelled_ticks();
@@ -409,6 +404,19 @@ impl Plot {
                 ml - 9.0,
                 frame.py(v) + 4.0,
                 esc(&text)
+            );
+        }
+        for (r, text) in &shade_texts {
+            let _ = write!(
+                s,
+                r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#f0f0f0"/><text x="{:.2}" y="{:.2}" text-anchor="middle" font-size="{FONT_SMALL}" fill="#777">{}</text>"##,
+                r.x,
+                r.y,
+                r.w,
+                r.h,
+                r.x + 0.5 * r.w,
+                r.y + r.h - 3.5,
+                esc(text)
             );
         }
         // the second x axis on top
