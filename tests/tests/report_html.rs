@@ -54,7 +54,7 @@ fn report_html_is_self_contained_with_every_figure_inline() {
     }
     assert!(!html.contains("Figure not available"));
     // the tables as HTML, the statistics among them
-    assert!(html.contains("<th>RMS</th>") && html.contains("<th>max |x|</th>"));
+    assert!(html.contains("<th>RMS</th>") && html.contains("<th>max abs</th>"));
     assert!(html.contains("<td>front.contact1.left.N</td><td>normal force</td><td>kN</td>"));
     assert!(html.contains("<th>mode</th>"));
 }
@@ -255,7 +255,7 @@ mod png {
                     0 => 0,
                     1 => a,
                     2 => b,
-                    3 => ((u16::from(a) + u16::from(b)) / 2) as u8,
+                    3 => u16::midpoint(u16::from(a), u16::from(b)) as u8,
                     4 => {
                         let p = i16::from(a) + i16::from(b) - i16::from(c);
                         let (pa, pb, pc) = (
@@ -414,14 +414,12 @@ mod png {
                                     }
                                 }
                                 17 => {
-                                    for _ in 0..3 + bits.get(3) {
-                                        lengths.push(0);
-                                    }
+                                    let n = 3 + bits.get(3) as usize;
+                                    lengths.extend(std::iter::repeat_n(0, n));
                                 }
                                 _ => {
-                                    for _ in 0..11 + bits.get(7) {
-                                        lengths.push(0);
-                                    }
+                                    let n = 11 + bits.get(7) as usize;
+                                    lengths.extend(std::iter::repeat_n(0, n));
                                 }
                             }
                         }
@@ -432,19 +430,20 @@ mod png {
                     };
                     loop {
                         let s = lit.decode(&mut bits);
-                        if s < 256 {
-                            out.push(s as u8);
-                        } else if s == 256 {
-                            break;
-                        } else {
-                            let k = s - 257;
-                            let len = usize::from(LBASE[k]) + bits.get(u32::from(LEXT[k])) as usize;
-                            let d = dist.decode(&mut bits);
-                            let back =
-                                usize::from(DBASE[d]) + bits.get(u32::from(DEXT[d])) as usize;
-                            let start = out.len() - back;
-                            for i in 0..len {
-                                out.push(out[start + i]);
+                        match s {
+                            0..=255 => out.push(s as u8),
+                            256 => break,
+                            _ => {
+                                let k = s - 257;
+                                let len =
+                                    usize::from(LBASE[k]) + bits.get(u32::from(LEXT[k])) as usize;
+                                let d = dist.decode(&mut bits);
+                                let back =
+                                    usize::from(DBASE[d]) + bits.get(u32::from(DEXT[d])) as usize;
+                                let start = out.len() - back;
+                                for i in 0..len {
+                                    out.push(out[start + i]);
+                                }
                             }
                         }
                     }
