@@ -243,9 +243,10 @@ fn reference_names(refs: &[ReferenceComparison]) -> Vec<&str> {
 
 /// A log–log PSD figure of several channels with their peaks marked, the published peak
 /// frequencies of `refs` (those of its channels) as dashed vertical lines, the frequencies
-/// outside the peak search shaded, and the PSD range fitted to the search band: from the
-/// band's largest value (with room for the labels above it) down to its smallest, but no
-/// more than four decades below the largest, so the low-pass roll-off does not squash it.
+/// outside the peak search shaded, and the PSD range fitted to the search band, in whole
+/// decades: from three times the band's largest value (room for the labels) down to its
+/// smallest, but not lower than four decades under the largest (rounded down to a decade),
+/// so the low-pass roll-off does not squash it.
 pub fn psd_plot(
     title: &str,
     spectra: &[&ChannelSpectrum],

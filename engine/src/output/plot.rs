@@ -527,7 +527,7 @@ impl Plot {
             if let Some((lx, ly)) = t.leader {
                 let _ = write!(
                     s,
-                    r##"<line x1="{:.2}" y1="{:.2}" x2="{lx:.2}" y2="{ly:.2}" stroke="#555" stroke-width="0.8"/>"##,
+                    r##"<line x1="{:.2}" y1="{:.2}" x2="{lx:.2}" y2="{ly:.2}" stroke="#333" stroke-width="1"/>"##,
                     t.anchor.0, t.anchor.1
                 );
             }
@@ -703,7 +703,6 @@ impl Plot {
                 }
             }
             let Some(r) = best else { continue };
-            let _ = paths;
             placed.push(r);
             out.push(Label {
                 rect: r,
@@ -726,7 +725,7 @@ impl Plot {
                 (area.x + 4.0, y - hgt - 1.0),
                 (area.x + 4.0, y + 1.0),
             ];
-            if let Some(r) = cands
+            let free: Vec<Rect> = cands
                 .iter()
                 .map(|&(x, y)| Rect {
                     x,
@@ -734,8 +733,15 @@ impl Plot {
                     w: tw,
                     h: hgt,
                 })
-                .find(|r| area.contains(r) && !placed.iter().any(|p| p.overlaps(r)))
-            {
+                .filter(|r| area.contains(r) && !placed.iter().any(|p| p.overlaps(r)))
+                .collect();
+            // a place that covers no curve, else the first free one
+            let clear = free
+                .iter()
+                .find(|r| !paths.iter().any(|p| polyline_hits(p, r)))
+                .or(free.first())
+                .copied();
+            if let Some(r) = clear {
                 placed.push(r);
                 out.push(Label {
                     rect: r,
