@@ -21,6 +21,7 @@ pub mod comfort;
 pub mod modes;
 pub mod psd;
 pub mod report;
+pub mod report_html;
 pub mod safety;
 pub mod signal;
 
@@ -165,8 +166,13 @@ pub struct AnalysisConfig {
     /// How many peaks per channel are reported …
     pub peak_count: usize,
     /// … keeping only those at least this fraction of the strongest one (0.01: −20 dB),
-    /// so that ripples of the noise floor are not listed as peaks.
+    /// so that ripples of the noise floor are not listed as peaks …
     pub peak_min_relative: f64,
+    /// … and only those at least this prominent [decades of the PSD]: the rise of a peak
+    /// above the higher of the valleys that separate it from higher parts of the spectrum.
+    /// Default 0.3 (a factor 2): above the bin-to-bin scatter of a Welch estimate of about
+    /// ten segments, so that a broad hump with ripples on it is one peak, not several.
+    pub peak_prominence: f64,
     /// PSD figures; empty = one figure per analysed channel.
     pub plots: Vec<PsdPlotConfig>,
     /// Floor points for Sperling and EN 12299.
@@ -177,6 +183,14 @@ pub struct AnalysisConfig {
     pub safety: Option<SafetyConfig>,
     /// Time-history figures (written by `engine run` and `engine analyze`).
     pub time_plots: Vec<TimePlotConfig>,
+    /// Running speed [m/s]: the time plots get the distance run, V·t, as a second axis.
+    /// `engine run` gives the model's speed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+    /// Flange clearance [m] by channel of a wheelset's lateral displacement: the time plots
+    /// showing the channel draw ± the clearance. `engine run` gives it, from each wheel–rail
+    /// contact's table, for the lateral displacement of its wheelset and relative to the track.
+    pub flange_clearance: BTreeMap<String, f64>,
     /// Published peak frequencies to compare with.
     pub references: Vec<PeakReference>,
     /// Remarks the model's author wants in the report (how the model differs from the
@@ -197,11 +211,14 @@ impl Default for AnalysisConfig {
             peak_max_hz: None,
             peak_count: 3,
             peak_min_relative: 0.01,
+            peak_prominence: psd::DEFAULT_PEAK_PROMINENCE,
             plots: Vec::new(),
             comfort: Vec::new(),
             wb_variant: WbVariant::default(),
             safety: None,
             time_plots: Vec::new(),
+            speed: None,
+            flange_clearance: BTreeMap::new(),
             references: Vec::new(),
             report_notes: Vec::new(),
         }
@@ -217,6 +234,9 @@ impl AnalysisConfig {
         }
         for c in self.peak_min_hz_by_channel.keys() {
             out.push((c, "peak_min_hz_by_channel".into()));
+        }
+        for c in self.flange_clearance.keys() {
+            out.push((c, "flange_clearance".into()));
         }
         for p in &self.plots {
             for c in &p.channels {
@@ -325,12 +345,35 @@ impl AnalysisConfig {
                 ),
             ));
         }
+        if !(self.peak_prominence >= 0.0 && self.peak_prominence.is_finite()) {
+            return Err((
+                vec!["peak_prominence"],
+                format!(
+                    "peak_prominence must be a non-negative number of decades (found {})",
+                    self.peak_prominence
+                ),
+            ));
+        }
         if let Some(f) = self.peak_max_hz
             && !positive(f)
         {
             return Err((
                 vec!["peak_max_hz"],
                 format!("peak_max_hz must be a positive frequency in Hz (found {f})"),
+            ));
+        }
+        if let Some(v) = self.speed
+            && !positive(v)
+        {
+            return Err((
+                vec!["speed"],
+                format!("speed must be a positive speed in m/s (found {v})"),
+            ));
+        }
+        if let Some((c, v)) = self.flange_clearance.iter().find(|(_, v)| !positive(**v)) {
+            return Err((
+                vec!["flange_clearance"],
+                format!("flange_clearance of '{c}' must be a positive length in m (found {v})"),
             ));
         }
         if let Some(v) = self.safety.as_ref().and_then(|s| s.speed)
@@ -730,7 +773,7 @@ pub fn analyze(ch: &Channels, cfg: &AnalysisConfig) -> Result<AnalysisResults, E
             .get(&ch.names[i])
             .copied()
             .unwrap_or(cfg.peak_min_hz);
-        let mut peaks = psd::find_peaks(&psd, fmin, peak_max, cfg.peak_count);
+        let mut peaks = psd::find_peaks(&psd, fmin, peak_max, cfg.peak_count, cfg.peak_prominence);
         let strongest = peaks.first().map_or(0.0, |p| p.density);
         peaks.retain(|p| p.density >= cfg.peak_min_relative * strongest);
         spectra.push(ChannelSpectrum {

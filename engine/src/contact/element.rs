@@ -123,6 +123,9 @@ impl ForceElement for WheelRail {
             self.columns.max_gamma[0].min(self.columns.max_gamma[1]),
         ))
     }
+    fn flange_clearance(&self) -> Option<(BodyId, f64)> {
+        self.columns.flange_clearance().map(|c| (self.wheelset, c))
+    }
     fn describe(&self) -> String {
         format!(
             "{} creep, μ = {}, {} normal contact, table y ∈ [{}, {}] mm, V = {} m/s, Ω = {} rad/s{}{}",
