@@ -287,28 +287,17 @@ fn air_spring() -> Result<Outcome, Error> {
     let k_slow = K_A + K_B * K_R / (K_B + K_R);
     let (real, (b, c)) = air_spring_roots(mass);
     let wn = c.sqrt();
-    let bounce = lm
-        .modes
-        .iter()
-        .find(|md| {
-            md.is_oscillatory()
-                && md
-                    .participation
-                    .first()
-                    .is_some_and(|p| p.name.ends_with("body.z"))
-        })
-        .ok_or_else(|| numerical("no bounce mode"))?;
-    let sway = lm
-        .modes
-        .iter()
-        .find(|md| {
-            md.is_oscillatory()
-                && md
-                    .participation
-                    .first()
-                    .is_some_and(|p| p.name.ends_with("body.y"))
-        })
-        .ok_or_else(|| numerical("no lateral mode"))?;
+    // the oscillatory mode whose largest participation is the coordinate `name`
+    let led_by = |name: &str| {
+        lm.modes
+            .iter()
+            .find(|md| {
+                md.is_oscillatory() && md.participation.first().is_some_and(|p| p.name == name)
+            })
+            .ok_or_else(|| numerical(format!("no oscillatory mode led by {name}")))
+    };
+    let bounce = led_by("body.z")?;
+    let sway = led_by("body.y")?;
     let relax = lm
         .modes
         .iter()
