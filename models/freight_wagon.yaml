@@ -176,8 +176,9 @@ simulation:
   duration: (run_in + 2 * a + section) / V
   output_rate: 200
   integrator: bdf           # the stick phases of the friction are stiff
-  # The wheelsets reach their flanges (y_rel up to ±5.5 mm) in stick-slip motion: the
-  # maxima of Y/Q and ΣY then change by 5-20 % when the tolerances are cut tenfold, at
+  # The wheelsets run into their flange roots (y_rel up to ±5.5 mm of the 6.2 mm flange
+  # clearance) in stick-slip motion: the maxima of Y/Q and ΣY then change by 5-20 % when the
+  # tolerances are cut tenfold, at
   # rtol 1e-5 as at 1e-6 (`engine run --check-accuracy`): they are not converged, and a
   # safety assessment would need many track seeds. The spectra's peaks, W_z and N_MV move
   # by under 1 % (one lateral PSD's strongest peak switches between two peaks of similar
@@ -212,7 +213,8 @@ analysis:
       motions below the slip displacements (0.1-0.15 mm); in the time simulation the
       friction slides."
     - "The track is synthetic (German high-disturbance spectrum, seed 1, 3-70 m)."
-    - "The wheelsets reach their flanges (lateral displacement relative to the track up to
-      about ±5.5 mm) in stick-slip motion of the suspension: the maxima of Y/Q and ΣY are
+    - "The wheelsets run into their flange roots (lateral displacement relative to the track
+      up to about ±5.5 mm, of a 6.2 mm flange clearance) in stick-slip motion of the
+      suspension: the maxima of Y/Q and ΣY are
       not converged in the integration tolerances (they change by 5-20 % at a tenth of
       them; engine run --check-accuracy), unlike the spectra and comfort figures."
