@@ -73,15 +73,6 @@ pub fn jacobian_dense(model: &Model, t: f64, y: &[f64]) -> Mat<f64> {
     a
 }
 
-/// Names for the mode shapes of `model` (see [`Linearisation::names`]).
-pub fn mode_names(model: &Model) -> Vec<String> {
-    if model.internal.is_empty() {
-        model.dofs.iter().map(|d| d.name.clone()).collect()
-    } else {
-        (0..model.nstates()).map(|i| model.state_name(i)).collect()
-    }
-}
-
 /// Linearise `model` at its static equilibrium (t = 0, all velocities zero).
 pub fn linearise(model: &Model) -> Result<Linearisation, Error> {
     if model.nstates() == 0 {
@@ -115,13 +106,6 @@ fn eliminate_stuck_states(model: &Model, mut a: Mat<f64>) -> (Mat<f64>, Vec<Stri
         model.internal[s - 2 * n].held_at_rest && (0..n).chain(2 * n..ns).all(|j| a[(s, j)] == 0.0)
     };
     let removed: Vec<usize> = (2 * n..ns).filter(|&s| integrator(s)).collect();
-    if removed.is_empty() {
-        if model.internal.is_empty() {
-            return (a, mode_names(model));
-        }
-        let all: Vec<usize> = (0..ns).collect();
-        return order_for_shapes(model, &a, &all);
-    }
     for &s in &removed {
         let g: Vec<f64> = (0..n).map(|j| a[(s, n + j)]).collect();
         for r in 0..ns {
@@ -134,7 +118,11 @@ fn eliminate_stuck_states(model: &Model, mut a: Mat<f64>) -> (Mat<f64>, Vec<Stri
         }
     }
     let kept: Vec<usize> = (0..ns).filter(|i| !removed.contains(i)).collect();
-    let reduced = Mat::<f64>::from_fn(kept.len(), kept.len(), |i, j| a[(kept[i], kept[j])]);
+    let reduced = if removed.is_empty() {
+        a
+    } else {
+        Mat::<f64>::from_fn(kept.len(), kept.len(), |i, j| a[(kept[i], kept[j])])
+    };
     if kept.len() == 2 * n {
         return (reduced, model.dofs.iter().map(|d| d.name.clone()).collect());
     }

@@ -221,8 +221,8 @@ pub struct AxleSafety {
     pub contact: Option<(f64, f64)>,
 }
 
-/// Flange angle [deg] and friction coefficient of Nadal's limit when neither the settings
-/// nor a wheel–rail element give them: 70° is typical of S1002, 0.36 is EN 14363's value.
+/// Friction coefficient and flange angle [deg] of Nadal's limit when neither the settings
+/// nor a wheel–rail element give them: 0.36 is EN 14363's value, 70° is typical of S1002.
 pub const NADAL_DEFAULTS: (f64, f64) = (0.36, 70.0);
 
 impl AxleSafety {

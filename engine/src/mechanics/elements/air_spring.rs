@@ -107,15 +107,12 @@ impl ForceElement for AirSpring {
         let (d3, _) = relative_motion(asm, self.from, self.to);
         let d = dot_const(asm, u, d3);
         let area = asm.g.scale(self.area_stiffness, d);
-        let mut potential = {
-            let d2 = asm.g.square(d);
-            asm.g.scale(0.5 * self.area_stiffness, d2)
-        };
+        let d2 = asm.g.square(d);
+        let mut potential = asm.g.scale(0.5 * self.area_stiffness, d2);
         let mut absorbed_power = asm.g.zero();
         let mut extra = Vec::new();
         let bag = match self.reservoir {
             None => {
-                let d2 = asm.g.square(d);
                 let w = asm.g.scale(0.5 * self.bag_stiffness, d2);
                 potential = asm.g.add(potential, w);
                 asm.g.scale(self.bag_stiffness, d)
@@ -142,20 +139,18 @@ impl ForceElement for AirSpring {
         };
         let axial = asm.g.add(area, bag);
         // shear across the axis: k_h (d − (d·u) u)
-        let f: [_; 3] = std::array::from_fn(|k| {
+        let across: [_; 3] = std::array::from_fn(|k| {
             let along = asm.g.scale(u[k], d);
-            let across = asm.g.sub(d3[k], along);
-            let shear = asm.g.scale(self.shear_stiffness, across);
+            asm.g.sub(d3[k], along)
+        });
+        let f: [_; 3] = std::array::from_fn(|k| {
+            let shear = asm.g.scale(self.shear_stiffness, across[k]);
             let ax = asm.g.scale(u[k], axial);
             let total = asm.g.add(ax, shear);
             let p = asm.g.constant(self.preload[k]);
             asm.g.sub(total, p)
         });
         if self.shear_stiffness != 0.0 {
-            let across: [_; 3] = std::array::from_fn(|k| {
-                let along = asm.g.scale(u[k], d);
-                asm.g.sub(d3[k], along)
-            });
             let sq: Vec<_> = across.iter().map(|&a| asm.g.square(a)).collect();
             let s = asm.g.sum(&sq);
             let w = asm.g.scale(0.5 * self.shear_stiffness, s);
