@@ -15,7 +15,7 @@ use crate::contact::geometry::ContactGeometry;
 use crate::contact::hertz::Material;
 use crate::contact::table::{ContactTable, LateralGrid};
 use crate::diag::{Error, Location};
-use crate::expr::{Graph, lower, table::PiecewiseLinear};
+use crate::expr::{Graph, TableFn, TableKind, lower, table::PiecewiseLinear};
 use crate::mechanics::elements::{
     AirSpring, Attachment, BumpStop, ForceElement, ForceLaw, Friction, Hysteresis, NormalLoad,
     Reservoir, SeriesSpringDamper, SpringDamper, Tabulated, Torsion,
@@ -488,15 +488,14 @@ impl Ctx<'_> {
                         .iter()
                         .chain(tab.value.iter()),
                 ) {
-                    let half = 0.5 * (up.at(x) - low.at(x));
+                    let (fu, fl) = (up.eval(x, TableKind::Value), low.eval(x, TableKind::Value));
+                    let half = 0.5 * (fu - fl);
                     if half <= 0.0 {
                         return Err(Error::input(
                             at[1].loc.clone(),
                             format!(
                                 "the loading curve must lie above the unloading curve: at a \
-                                 deflection of {x} m they give {} N and {} N",
-                                up.at(x),
-                                low.at(x)
+                                 deflection of {x} m they give {fu} N and {fl} N"
                             ),
                         ));
                     }

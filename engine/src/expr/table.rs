@@ -44,11 +44,6 @@ impl PiecewiseLinear {
         self.x.iter().copied().zip(self.y.iter().copied())
     }
 
-    /// The function's value at `x`.
-    pub fn at(&self, x: f64) -> f64 {
-        self.value(x)
-    }
-
     /// Segment index k with x[k] <= x < x[k+1] (clamped to the end segments).
     fn segment(&self, x: f64) -> usize {
         let n = self.x.len();
