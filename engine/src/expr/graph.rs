@@ -699,6 +699,12 @@ mod small_angle {
     }
 }
 
+/// The sine and the cosine of `x`, each the same to the bit as [`eval_unary`]'s.
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    (small_angle::sin(x), small_angle::cos(x))
+}
+
 pub(crate) fn eval_unary(op: UnOp, x: f64) -> f64 {
     match op {
         UnOp::Neg => -x,

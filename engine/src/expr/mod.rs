@@ -10,6 +10,7 @@ pub mod diff;
 pub mod graph;
 pub mod lower;
 pub mod print;
+mod runs;
 pub mod table;
 pub mod tape;
 

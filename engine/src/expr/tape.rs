@@ -10,8 +10,9 @@ use std::sync::Arc;
 
 use super::graph::{
     BinOp, CallId, ExternalFn, Graph, Node, NodeId, TableFn, TableKind, UnOp, eval_binary,
-    eval_unary,
+    eval_unary, sin_cos,
 };
+use super::runs::{Item, Op, Program};
 
 /// One tape instruction. The four arithmetic operators (most of every tape) and negation
 /// have their own variants, so evaluation dispatches once per instruction; the variants stay
@@ -69,8 +70,30 @@ enum Instr {
         b: u32,
         c: u32,
     },
+    /// `a·b + c·d` and `a·b − c·d`: two products used once, fused into their sum or
+    /// difference (a cross product's components, a rotation applied to a vector).
+    MulMulAdd {
+        dst: u32,
+        a: u32,
+        b: u32,
+        c: u32,
+        d: u32,
+    },
+    MulMulSub {
+        dst: u32,
+        a: u32,
+        b: u32,
+        c: u32,
+        d: u32,
+    },
     Unary {
         op: UnOp,
+        dst: u32,
+        a: u32,
+    },
+    /// The sine and the cosine of one argument, into `dst` and `dst + 1` (every rotated
+    /// body needs both of each of its angles).
+    SinCos {
         dst: u32,
         a: u32,
     },
@@ -121,8 +144,8 @@ pub struct Tape {
     /// Instructions whose values depend on time only (prescribed track inputs): skipped
     /// when the tape runs again at the same time, as an implicit solver's Newton iterations
     /// do.
-    time_instrs: Vec<Instr>,
-    instrs: Vec<Instr>,
+    time_instrs: Program<Instr>,
+    instrs: Program<Instr>,
     /// Initial slot values (constants filled in).
     init: Vec<f64>,
     outputs: Vec<u32>,
@@ -166,6 +189,9 @@ impl Tape {
         // the outputs of each call whose partials are read
         let mut deriv_rows: std::collections::HashMap<CallId, Vec<u32>> =
             std::collections::HashMap::new();
+        // the sine and the cosine needed of each argument: evaluated together when both are
+        let mut trig_uses: std::collections::HashMap<NodeId, [Option<NodeId>; 2]> =
+            std::collections::HashMap::new();
         // the table quantities needed at each (table, argument): evaluated together
         let mut table_uses: std::collections::HashMap<(u32, NodeId), Vec<usize>> =
             std::collections::HashMap::new();
@@ -176,7 +202,12 @@ impl Tape {
             needed[n.index()] = true;
             match graph.node(n) {
                 Node::Const(_) | Node::Var(_) | Node::Time => {}
-                Node::Unary(_, a) => stack.push(*a),
+                Node::Unary(op, a) => {
+                    if let UnOp::Sin | UnOp::Cos = op {
+                        trig_uses.entry(*a).or_default()[usize::from(*op == UnOp::Cos)] = Some(n);
+                    }
+                    stack.push(*a);
+                }
                 Node::Table(t, _, a) => {
                     table_uses.entry((t.0, *a)).or_default().push(n.index());
                     stack.push(*a);
@@ -243,6 +274,16 @@ impl Tape {
                     let dst = new_slot(&mut init, 0.0);
                     target.push(Instr::Time { dst });
                     dst
+                }
+                Node::Unary(UnOp::Sin | UnOp::Cos, x)
+                    if let [Some(sin), Some(cos)] = trig_uses[x] =>
+                {
+                    let a = s(x);
+                    let dst = new_slot(&mut init, 0.0);
+                    target.push(Instr::SinCos { dst, a });
+                    slot_of[sin.index()] = dst;
+                    slot_of[cos.index()] = new_slot(&mut init, 0.0);
+                    slot_of[i]
                 }
                 Node::Unary(op, a) => {
                     let a = s(a);
@@ -364,6 +405,14 @@ impl Tape {
             &outputs,
             init.len(),
         );
+        let schedule = |list: Vec<Instr>| {
+            let items = list
+                .into_iter()
+                .map(|ins| ins.item(&funcs, &call_args))
+                .collect();
+            Program::schedule(items, init.len())
+        };
+        let (time_instrs, instrs) = (schedule(time_instrs), schedule(instrs));
         Self {
             time_instrs,
             instrs,
@@ -381,7 +430,11 @@ impl Tape {
     /// A fresh buffer for this tape.
     pub fn buffer(&self) -> TapeBuffer {
         TapeBuffer {
-            slots: self.init.clone(),
+            slots: {
+                let mut s = self.init.clone();
+                s.resize(padded_len(s.len()), 0.0);
+                s
+            },
             args: vec![0.0; self.max_call_in],
             time: f64::NAN,
         }
@@ -410,52 +463,162 @@ impl Tape {
 
     /// Evaluate, then read outputs one by one with [`Tape::output`].
     pub fn run(&self, buf: &mut TapeBuffer, y: &[f64], t: f64) {
-        if t.to_bits() != buf.time.to_bits() && !self.time_instrs.is_empty() {
-            Self::exec(&self.time_instrs, self, buf, y, t);
+        if t.to_bits() != buf.time.to_bits() && self.time_instrs.len() > 0 {
+            exec_sized(&self.time_instrs, self, buf, y, t);
             buf.time = t;
         }
-        if !self.instrs.is_empty() {
-            Self::exec(&self.instrs, self, buf, y, t);
+        if self.instrs.len() > 0 {
+            exec_sized(&self.instrs, self, buf, y, t);
         }
     }
 
-    fn exec(instrs: &[Instr], tape: &Tape, buf: &mut TapeBuffer, y: &[f64], t: f64) {
-        let v = &mut buf.slots;
-        for ins in instrs {
+    fn exec_in<S: Slots + ?Sized>(
+        prog: &Program<Instr>,
+        tape: &Tape,
+        v: &mut S,
+        call_in: &mut [f64],
+        y: &[f64],
+        t: f64,
+    ) {
+        let (mut k1, mut k2, mut k3, mut k4, mut ko) = (0, 0, 0, 0, 0);
+        // one run's operands, and the cursor moved past them
+        fn take<'p, T>(ops: &'p [T], k: &mut usize, n: usize) -> &'p [T] {
+            let run = &ops[*k..*k + n];
+            *k += n;
+            run
+        }
+        for &(op, n) in &prog.runs {
+            let n = n as usize;
+            match op {
+                Op::Var => {
+                    for &[d, i] in take(&prog.one, &mut k1, n) {
+                        v.set(d, y[i as usize]);
+                    }
+                }
+                Op::Neg => {
+                    for &[d, a] in take(&prog.one, &mut k1, n) {
+                        v.set(d, -v.get(a));
+                    }
+                }
+                Op::SinCos => {
+                    for &[d, a] in take(&prog.one, &mut k1, n) {
+                        let (sin, cos) = sin_cos(v.get(a));
+                        v.set(d, sin);
+                        v.set(d + 1, cos);
+                    }
+                }
+                Op::Add => {
+                    for &[d, a, b] in take(&prog.two, &mut k2, n) {
+                        v.set(d, v.get(a) + v.get(b));
+                    }
+                }
+                Op::Sub => {
+                    for &[d, a, b] in take(&prog.two, &mut k2, n) {
+                        v.set(d, v.get(a) - v.get(b));
+                    }
+                }
+                Op::Mul => {
+                    for &[d, a, b] in take(&prog.two, &mut k2, n) {
+                        v.set(d, v.get(a) * v.get(b));
+                    }
+                }
+                Op::Div => {
+                    for &[d, a, b] in take(&prog.two, &mut k2, n) {
+                        v.set(d, v.get(a) / v.get(b));
+                    }
+                }
+                Op::MulAdd => {
+                    for &[d, a, b, c] in take(&prog.three, &mut k3, n) {
+                        v.set(d, v.get(a) * v.get(b) + v.get(c));
+                    }
+                }
+                Op::MulSub => {
+                    for &[d, a, b, c] in take(&prog.three, &mut k3, n) {
+                        v.set(d, v.get(a) * v.get(b) - v.get(c));
+                    }
+                }
+                Op::SubMul => {
+                    for &[d, a, b, c] in take(&prog.three, &mut k3, n) {
+                        v.set(d, v.get(c) - v.get(a) * v.get(b));
+                    }
+                }
+                Op::MulMulAdd => {
+                    for &[d, a, b, c, e] in take(&prog.four, &mut k4, n) {
+                        v.set(d, v.get(a) * v.get(b) + v.get(c) * v.get(e));
+                    }
+                }
+                Op::MulMulSub => {
+                    for &[d, a, b, c, e] in take(&prog.four, &mut k4, n) {
+                        v.set(d, v.get(a) * v.get(b) - v.get(c) * v.get(e));
+                    }
+                }
+                Op::Select => {
+                    for &[d, c, a, b] in take(&prog.three, &mut k3, n) {
+                        let x = if v.get(c) > 0.0 { v.get(a) } else { v.get(b) };
+                        v.set(d, x);
+                    }
+                }
+                Op::Other => {
+                    for ins in take(&prog.other, &mut ko, n) {
+                        Self::exec_one(ins, tape, v, call_in, y, t);
+                    }
+                }
+            }
+        }
+    }
+
+    /// One instruction of any kind (those of [`Op::Other`]).
+    fn exec_one<S: Slots + ?Sized>(
+        ins: &Instr,
+        tape: &Tape,
+        v: &mut S,
+        call_in: &mut [f64],
+        y: &[f64],
+        t: f64,
+    ) {
+        {
             match *ins {
-                Instr::Var { dst, index } => v[dst as usize] = y[index as usize],
-                Instr::Time { dst } => v[dst as usize] = t,
-                Instr::Add { dst, a, b } => v[dst as usize] = v[a as usize] + v[b as usize],
-                Instr::Sub { dst, a, b } => v[dst as usize] = v[a as usize] - v[b as usize],
-                Instr::Mul { dst, a, b } => v[dst as usize] = v[a as usize] * v[b as usize],
-                Instr::Div { dst, a, b } => v[dst as usize] = v[a as usize] / v[b as usize],
-                Instr::Neg { dst, a } => v[dst as usize] = -v[a as usize],
+                Instr::Var { dst, index } => v.set(dst, y[index as usize]),
+                Instr::Time { dst } => v.set(dst, t),
+                Instr::Add { dst, a, b } => v.set(dst, v.get(a) + v.get(b)),
+                Instr::Sub { dst, a, b } => v.set(dst, v.get(a) - v.get(b)),
+                Instr::Mul { dst, a, b } => v.set(dst, v.get(a) * v.get(b)),
+                Instr::Div { dst, a, b } => v.set(dst, v.get(a) / v.get(b)),
+                Instr::Neg { dst, a } => v.set(dst, -v.get(a)),
                 Instr::MulAdd { dst, a, b, c } => {
-                    v[dst as usize] = v[a as usize] * v[b as usize] + v[c as usize];
+                    v.set(dst, v.get(a) * v.get(b) + v.get(c));
                 }
                 Instr::MulSub { dst, a, b, c } => {
-                    v[dst as usize] = v[a as usize] * v[b as usize] - v[c as usize];
+                    v.set(dst, v.get(a) * v.get(b) - v.get(c));
                 }
                 Instr::SubMul { dst, a, b, c } => {
-                    v[dst as usize] = v[c as usize] - v[a as usize] * v[b as usize];
+                    v.set(dst, v.get(c) - v.get(a) * v.get(b));
                 }
-                Instr::Unary { op, dst, a } => v[dst as usize] = eval_unary(op, v[a as usize]),
+                Instr::MulMulAdd { dst, a, b, c, d } => {
+                    v.set(dst, v.get(a) * v.get(b) + v.get(c) * v.get(d));
+                }
+                Instr::MulMulSub { dst, a, b, c, d } => {
+                    v.set(dst, v.get(a) * v.get(b) - v.get(c) * v.get(d));
+                }
+                Instr::Unary { op, dst, a } => v.set(dst, eval_unary(op, v.get(a))),
+                Instr::SinCos { dst, a } => {
+                    let (sin, cos) = sin_cos(v.get(a));
+                    v.set(dst, sin);
+                    v.set(dst + 1, cos);
+                }
                 Instr::Binary { op, dst, a, b } => {
-                    v[dst as usize] = eval_binary(op, v[a as usize], v[b as usize]);
+                    v.set(dst, eval_binary(op, v.get(a), v.get(b)));
                 }
                 Instr::Select { dst, c, a, b } => {
-                    v[dst as usize] = if v[c as usize] > 0.0 {
-                        v[a as usize]
-                    } else {
-                        v[b as usize]
-                    };
+                    let x = if v.get(c) > 0.0 { v.get(a) } else { v.get(b) };
+                    v.set(dst, x);
                 }
                 Instr::Table {
                     table,
                     kind,
                     dst,
                     a,
-                } => v[dst as usize] = tape.tables[table as usize].eval(v[a as usize], kind),
+                } => v.set(dst, tape.tables[table as usize].eval(v.get(a), kind)),
                 Instr::TableGroup {
                     table,
                     a,
@@ -463,12 +626,12 @@ impl Tape {
                     k,
                     n,
                 } => {
-                    let x = v[a as usize];
+                    let x = v.get(a);
                     let (d, n, k) = (dst as usize, n as usize, k as usize);
                     tape.tables[table as usize].eval_kinds(
                         x,
                         &tape.kinds[k..k + n],
-                        &mut v[d..d + n],
+                        &mut v.all()[d..d + n],
                     );
                 }
                 Instr::Call {
@@ -483,16 +646,16 @@ impl Tape {
                     let n_in = nargs as usize;
                     let n_out = f.n_out();
                     let args = &tape.call_args[args as usize..args as usize + n_in];
-                    for (x, a) in buf.args.iter_mut().zip(args) {
-                        *x = v[*a as usize];
+                    for (x, a) in call_in.iter_mut().zip(args) {
+                        *x = v.get(*a);
                     }
                     let d = dst as usize;
-                    let (outs, rest) = v[d..].split_at_mut(n_out);
+                    let (outs, rest) = v.all()[d..].split_at_mut(n_out);
                     if jac {
                         let rows = &tape.call_rows[rows as usize..rows as usize + n_out];
-                        f.eval_rows(&buf.args[..n_in], outs, &mut rest[..n_out * n_in], rows);
+                        f.eval_rows(&call_in[..n_in], outs, &mut rest[..n_out * n_in], rows);
                     } else {
-                        f.eval(&buf.args[..n_in], outs, None);
+                        f.eval(&call_in[..n_in], outs, None);
                     }
                 }
             }
@@ -505,24 +668,160 @@ impl Tape {
     }
 }
 
+/// The value slots as the interpreter reads and writes them.
+trait Slots {
+    fn get(&self, i: u32) -> f64;
+    fn set(&mut self, i: u32, x: f64);
+    fn all(&mut self) -> &mut [f64];
+}
+
+/// A power-of-two array, indexed through a mask: never out of bounds, so unchecked.
+impl<const N: usize> Slots for [f64; N] {
+    #[inline]
+    fn get(&self, i: u32) -> f64 {
+        self[i as usize & (N - 1)]
+    }
+    #[inline]
+    fn set(&mut self, i: u32, x: f64) {
+        self[i as usize & (N - 1)] = x;
+    }
+    fn all(&mut self) -> &mut [f64] {
+        self
+    }
+}
+
+/// Any length, with bounds checks (tapes beyond the largest fixed size).
+impl Slots for [f64] {
+    #[inline]
+    fn get(&self, i: u32) -> f64 {
+        self[i as usize]
+    }
+    #[inline]
+    fn set(&mut self, i: u32, x: f64) {
+        self[i as usize] = x;
+    }
+    fn all(&mut self) -> &mut [f64] {
+        self
+    }
+}
+
+/// The buffer lengths with a fixed-size variant of the interpreter (powers of four: a buffer
+/// is at most four times its tape's slot count, and few variants are compiled), and the
+/// dispatch to them. The interpreter indexes a fixed-size array through a mask, which the
+/// compiler knows stays in bounds, so no operand pays a bounds check (every slot index is
+/// below the tape's slot count, so the mask changes none).
+macro_rules! fixed_lengths {
+    ($($n:literal)*) => {
+        const FIXED_LENGTHS: &[usize] = &[$($n),*];
+
+        fn exec_sized(prog: &Program<Instr>, tape: &Tape, buf: &mut TapeBuffer, y: &[f64], t: f64) {
+            let args = &mut buf.args;
+            match buf.slots.len() {
+                $($n => {
+                    let v: &mut [f64; $n] =
+                        (&mut buf.slots[..]).try_into().expect("the length matched");
+                    Tape::exec_in(prog, tape, v, args, y, t);
+                })*
+                _ => Tape::exec_in(prog, tape, &mut buf.slots[..], args, y, t),
+            }
+        }
+    };
+}
+fixed_lengths!(256 1024 4096 16384 65536 262144 1048576 4194304 16777216);
+
+/// The buffer length of a tape with `n` slots: the fixed length at or above it (beyond the
+/// largest, `n` itself, evaluated with bounds checks).
+fn padded_len(n: usize) -> usize {
+    FIXED_LENGTHS.iter().copied().find(|&l| l >= n).unwrap_or(n)
+}
+
 impl Instr {
+    /// The instruction as the scheduler of runs sees it.
+    fn item(self, funcs: &[Arc<dyn ExternalFn>], call_args: &[u32]) -> Item<Instr> {
+        let (r, nr) = self.reads();
+        let mut reads = r[..nr].to_vec();
+        let arith = |op: Op, operands: [u32; 5], dst: u32| Item {
+            op,
+            operands,
+            other: None,
+            reads: r[..nr].to_vec(),
+            writes: dst..dst + 1,
+        };
+        match self {
+            Instr::Var { dst, index } => arith(Op::Var, [dst, index, 0, 0, 0], dst),
+            Instr::Neg { dst, a } => arith(Op::Neg, [dst, a, 0, 0, 0], dst),
+            Instr::SinCos { dst, a } => Item {
+                writes: dst..dst + 2,
+                ..arith(Op::SinCos, [dst, a, 0, 0, 0], dst)
+            },
+            Instr::Add { dst, a, b } => arith(Op::Add, [dst, a, b, 0, 0], dst),
+            Instr::Sub { dst, a, b } => arith(Op::Sub, [dst, a, b, 0, 0], dst),
+            Instr::Mul { dst, a, b } => arith(Op::Mul, [dst, a, b, 0, 0], dst),
+            Instr::Div { dst, a, b } => arith(Op::Div, [dst, a, b, 0, 0], dst),
+            Instr::MulAdd { dst, a, b, c } => arith(Op::MulAdd, [dst, a, b, c, 0], dst),
+            Instr::MulSub { dst, a, b, c } => arith(Op::MulSub, [dst, a, b, c, 0], dst),
+            Instr::SubMul { dst, a, b, c } => arith(Op::SubMul, [dst, a, b, c, 0], dst),
+            Instr::Select { dst, c, a, b } => arith(Op::Select, [dst, c, a, b, 0], dst),
+            Instr::MulMulAdd { dst, a, b, c, d } => arith(Op::MulMulAdd, [dst, a, b, c, d], dst),
+            Instr::MulMulSub { dst, a, b, c, d } => arith(Op::MulMulSub, [dst, a, b, c, d], dst),
+            Instr::Time { dst }
+            | Instr::Unary { dst, .. }
+            | Instr::Binary { dst, .. }
+            | Instr::Table { dst, .. } => Item {
+                other: Some(self),
+                ..arith(Op::Other, [0; 5], dst)
+            },
+            Instr::TableGroup { dst, n, .. } => Item {
+                op: Op::Other,
+                operands: [0; 5],
+                other: Some(self),
+                reads,
+                writes: dst..dst + n,
+            },
+            Instr::Call {
+                func,
+                args,
+                nargs,
+                dst,
+                jac,
+                ..
+            } => {
+                let f = &funcs[func as usize];
+                let (n_in, n_out) = (f.n_in(), f.n_out());
+                let size = n_out + if jac { n_out * n_in } else { 0 };
+                reads.extend_from_slice(&call_args[args as usize..(args + nargs) as usize]);
+                Item {
+                    op: Op::Other,
+                    operands: [0; 5],
+                    other: Some(self),
+                    reads,
+                    writes: dst..dst + u32::try_from(size).expect("call block fits u32"),
+                }
+            }
+        }
+    }
+
     /// The slots this instruction reads (call arguments are in the tape's side array).
-    fn reads(&self) -> ([u32; 3], usize) {
+    fn reads(&self) -> ([u32; 4], usize) {
         match *self {
-            Instr::Var { .. } | Instr::Time { .. } | Instr::Call { .. } => ([0; 3], 0),
+            Instr::Var { .. } | Instr::Time { .. } | Instr::Call { .. } => ([0; 4], 0),
             Instr::Neg { a, .. }
             | Instr::Unary { a, .. }
+            | Instr::SinCos { a, .. }
             | Instr::Table { a, .. }
-            | Instr::TableGroup { a, .. } => ([a, 0, 0], 1),
+            | Instr::TableGroup { a, .. } => ([a, 0, 0, 0], 1),
             Instr::Add { a, b, .. }
             | Instr::Sub { a, b, .. }
             | Instr::Mul { a, b, .. }
             | Instr::Div { a, b, .. }
-            | Instr::Binary { a, b, .. } => ([a, b, 0], 2),
+            | Instr::Binary { a, b, .. } => ([a, b, 0, 0], 2),
             Instr::MulAdd { a, b, c, .. }
             | Instr::MulSub { a, b, c, .. }
-            | Instr::SubMul { a, b, c, .. } => ([a, b, c], 3),
-            Instr::Select { c, a, b, .. } => ([c, a, b], 3),
+            | Instr::SubMul { a, b, c, .. } => ([a, b, c, 0], 3),
+            Instr::Select { c, a, b, .. } => ([c, a, b, 0], 3),
+            Instr::MulMulAdd { a, b, c, d, .. } | Instr::MulMulSub { a, b, c, d, .. } => {
+                ([a, b, c, d], 4)
+            }
         }
     }
 }
@@ -558,6 +857,12 @@ fn fuse_products(
     // after the prefix; a sum after it may take one from the prefix (the prefix runs first).
     let mut fused = std::collections::HashSet::new();
     for ins in time_instrs.iter_mut().chain(instrs.iter_mut()) {
+        let both = match *ins {
+            Instr::Add { a, b, .. } | Instr::Sub { a, b, .. } => {
+                a != b && product.contains_key(&a) && product.contains_key(&b)
+            }
+            _ => false,
+        };
         // the single-use product written to slot x, taken (it has no other use)
         let mut take = |x: u32| -> Option<(u32, u32)> {
             let pq = product.remove(&x)?;
@@ -565,6 +870,15 @@ fn fuse_products(
             Some(pq)
         };
         let new = match *ins {
+            // both terms products: one instruction for the two and their sum
+            Instr::Add { dst, a, b } | Instr::Sub { dst, a, b } if both => {
+                let ((a, b), (c, d)) = (take(a).unwrap_or_default(), take(b).unwrap_or_default());
+                Some(if matches!(*ins, Instr::Add { .. }) {
+                    Instr::MulMulAdd { dst, a, b, c, d }
+                } else {
+                    Instr::MulMulSub { dst, a, b, c, d }
+                })
+            }
             Instr::Add { dst, a, b } => take(a)
                 .map(|(p, q)| (p, q, b))
                 .or_else(|| take(b).map(|(p, q)| (p, q, a)))
@@ -629,6 +943,42 @@ mod tests {
             tape.eval(&mut buf, &yy, tt, &mut out);
             for (o, n) in out.iter().zip(outs) {
                 assert_eq!(*o, g.eval(n, &yy, tt));
+            }
+        }
+    }
+
+    /// A sine and a cosine of one argument become one instruction, two single-use products
+    /// in a sum or a difference one more each; the values stay the graph's to the bit, in a
+    /// fixed-length buffer (masked indices) and in one of any length (checked indices).
+    #[test]
+    fn fused_instructions_keep_the_graph_values() {
+        let mut g = Graph::new();
+        let (x, y, z) = (g.var(0), g.var(1), g.var(2));
+        let (s, c) = (g.unary(UnOp::Sin, x), g.unary(UnOp::Cos, x));
+        let (p1, p2) = (g.mul(s, y), g.mul(c, z));
+        let cross = g.sub(p1, p2);
+        let (q1, q2) = (g.mul(c, y), g.mul(s, z));
+        let dot = g.add(q1, q2);
+        let outs = [s, c, cross, dot];
+        let tape = Tape::new(&g, &outs);
+        // x, y, z, one sine–cosine, two fused sums
+        assert_eq!(tape.len(), 6);
+        let mut fixed = tape.buffer();
+        assert!(FIXED_LENGTHS.contains(&fixed.slots.len()));
+        let mut checked = TapeBuffer {
+            slots: tape.init.clone(),
+            args: vec![0.0; tape.max_call_in],
+            time: f64::NAN,
+        };
+        assert!(!FIXED_LENGTHS.contains(&checked.slots.len()));
+        let mut out = [0.0; 4];
+        // the sine's series and the library's range
+        for yy in [[0.01, 2.0, -3.0], [1.3, -0.5, 0.25], [-0.06, 1e-3, 7.0]] {
+            for buf in [&mut fixed, &mut checked] {
+                tape.eval(buf, &yy, 0.0, &mut out);
+                for (o, n) in out.iter().zip(outs) {
+                    assert_eq!(o.to_bits(), g.eval(n, &yy, 0.0).to_bits());
+                }
             }
         }
     }

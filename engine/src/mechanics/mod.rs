@@ -13,6 +13,7 @@ pub mod track_input;
 
 use track_input::TrackNodes;
 
+use crate::expr::graph::Node;
 use crate::expr::{Graph, NodeId, UnOp};
 
 /// Index of a body in the model.
@@ -73,11 +74,35 @@ pub enum Kinematics {
 }
 
 /// A body's rotation matrix R (track frame from body frame) and the map G from its angle
-/// rates (φ̇, θ̇, ψ̇) to its angular velocity in the track frame, as graph nodes.
+/// rates (φ̇, θ̇, ψ̇) to its angular velocity in the track frame, as graph nodes; G's
+/// entries as sign (0 for a zero entry) and magnitude.
 #[derive(Debug, Clone, Copy)]
 struct Orientation {
     r: [[NodeId; 3]; 3],
-    g: [[NodeId; 3]; 3],
+    g: [[(f64, NodeId); 3]; 3],
+}
+
+/// Σ s_k a_k b_k for signs s_k ∈ {−1, 0, 1}: products summed as sums and differences.
+fn signed_sum(g: &mut Graph, terms: &[(f64, NodeId, NodeId)]) -> NodeId {
+    let mut acc: Option<(f64, NodeId)> = None;
+    for &(s, a, b) in terms {
+        if s == 0.0 {
+            continue;
+        }
+        let p = g.mul(a, b);
+        acc = Some(match acc {
+            None => (s, p),
+            Some((1.0, x)) if s > 0.0 => (1.0, g.add(x, p)),
+            Some((1.0, x)) => (1.0, g.sub(x, p)),
+            Some((_, x)) if s > 0.0 => (1.0, g.sub(p, x)),
+            Some((_, x)) => (-1.0, g.add(x, p)),
+        });
+    }
+    match acc {
+        None => g.zero(),
+        Some((1.0, x)) => x,
+        Some((_, x)) => g.neg(x),
+    }
 }
 
 /// The motion of one body's six coordinates as graph nodes.
@@ -330,12 +355,14 @@ impl<'a> Assembly<'a> {
             [spct, g.add(spst_sf, cpcf), g.sub(spst_cf, cpsf)],
             [g.neg(st), ctsf, ctcf],
         ];
-        // ω = φ̇ Rz Ry x̂ + θ̇ Rz ŷ + ψ̇ ẑ: columns (cψ cθ, sψ cθ, −sθ), (−sψ, cψ, 0), (0, 0, 1)
+        // ω = φ̇ Rz Ry x̂ + θ̇ Rz ŷ + ψ̇ ẑ: columns (cψ cθ, sψ cθ, −sθ), (−sψ, cψ, 0), (0, 0, 1);
+        // its non-zero entries kept with their signs, so that products with them are
+        // summed as differences, not negated
         let (zero, one) = (g.zero(), g.one());
         let gm = [
-            [cpct, g.neg(sp), zero],
-            [spct, cp, zero],
-            [g.neg(st), zero, one],
+            [(1.0, cpct), (-1.0, sp), (0.0, zero)],
+            [(1.0, spct), (1.0, cp), (0.0, zero)],
+            [(-1.0, st), (0.0, zero), (1.0, one)],
         ];
         let o = Orientation { r, g: gm };
         self.orientation[id.index()] = Some(o);
@@ -346,7 +373,13 @@ impl<'a> Assembly<'a> {
     fn rotated(&mut self, id: BodyId, r: [f64; 3]) -> [NodeId; 3] {
         let o = self.orientation_of(id);
         std::array::from_fn(|i| {
-            let terms: Vec<(f64, NodeId)> = (0..3).map(|j| (r[j], o.r[i][j])).collect();
+            // a negated entry (−sθ, and −sψ cφ, −cψ sφ at zero pitch) as a negated coefficient
+            let terms: Vec<(f64, NodeId)> = (0..3)
+                .map(|j| match *self.g.node(o.r[i][j]) {
+                    Node::Unary(UnOp::Neg, x) => (-r[j], x),
+                    _ => (r[j], o.r[i][j]),
+                })
+                .collect();
             self.g.linear_combination(&terms)
         })
     }
@@ -356,8 +389,9 @@ impl<'a> Assembly<'a> {
         let o = self.orientation_of(id);
         let v = self.suspended[id.index()].vel;
         std::array::from_fn(|i| {
-            let t: Vec<NodeId> = (0..3).map(|j| self.g.mul(o.g[i][j], v[3 + j])).collect();
-            self.g.sum(&t)
+            let t: [(f64, NodeId, NodeId); 3] =
+                std::array::from_fn(|j| (o.g[i][j].0, o.g[i][j].1, v[3 + j]));
+            signed_sum(self.g, &t)
         })
     }
 
@@ -366,8 +400,9 @@ impl<'a> Assembly<'a> {
     fn on_angles(&mut self, id: BodyId, m: [NodeId; 3]) -> [NodeId; 3] {
         let o = self.orientation_of(id);
         std::array::from_fn(|j| {
-            let t: Vec<NodeId> = (0..3).map(|i| self.g.mul(o.g[i][j], m[i])).collect();
-            self.g.sum(&t)
+            let t: [(f64, NodeId, NodeId); 3] =
+                std::array::from_fn(|i| (o.g[i][j].0, o.g[i][j].1, m[i]));
+            signed_sum(self.g, &t)
         })
     }
 
@@ -376,7 +411,18 @@ impl<'a> Assembly<'a> {
     /// [`Kinematics::Linear`], M_roll = h ψ̇ and M_yaw = −h φ̇.
     pub fn apply_gyroscopic(&mut self, id: BodyId, h: f64) {
         let v = self.suspended[id.index()].vel;
-        let q = if self.kinematics == Kinematics::Exact {
+        let q = if self.kinematics == Kinematics::Exact && self.bearing[id.index()] {
+            // In bearings the suspended pitch is zero, R = Rz(ψ) Rx(φ), ω = (cψ φ̇, sψ φ̇, ψ̇),
+            // and Gᵀ(−h ω × R ŷ) reduces to (h cos φ ψ̇, h sin φ φ̇, −h cos φ φ̇), exactly
+            // (the pitch component goes to the bearings)
+            let phi = self.suspended[id.index()].pos[3];
+            let cos = self.g.unary(UnOp::Cos, phi);
+            let hc = self.g.scale(h, cos);
+            let zero = self.g.zero();
+            let roll = self.g.mul(hc, v[5]);
+            let yaw = self.g.mul(hc, v[3]);
+            [roll, zero, self.g.neg(yaw)]
+        } else if self.kinematics == Kinematics::Exact {
             let o = self.orientation_of(id);
             let axle = [o.r[0][1], o.r[1][1], o.r[2][1]];
             let w = self.omega(id);
