@@ -538,3 +538,53 @@ impl<'a> Assembly<'a> {
         self.internal.len()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A body in bearings (its suspended pitch zero) takes the gyroscopic moment in closed
+    /// form; the general map Gᵀ(−h ω × R ŷ) of a body without bearings, at zero pitch, gives
+    /// the same roll and yaw moments (and the pitch moment h sin φ φ̇ that bearings take).
+    #[test]
+    fn gyroscopic_closed_form_in_bearings_matches_the_general_map() {
+        let mut g = Graph::new();
+        let zero = g.zero();
+        let body = |g: &mut Graph| {
+            let mut pos: [NodeId; 6] = std::array::from_fn(|k| g.var(k));
+            let mut vel: [NodeId; 6] = std::array::from_fn(|k| g.var(6 + k));
+            pos[4] = zero;
+            vel[4] = zero;
+            BodyMotion { pos, vel }
+        };
+        let motion = [body(&mut g), body(&mut g)];
+        let h = 1234.5;
+        let mut asm = Assembly::new(
+            &mut g,
+            &motion,
+            &[true, false],
+            Kinematics::Exact,
+            12,
+            TrackNodes::perfect(30.0),
+        );
+        asm.apply_gyroscopic(BodyId(0), h);
+        asm.apply_gyroscopic(BodyId(1), h);
+        let (q, _) = asm.finish();
+        for y in [
+            [
+                0.0, 0.0, 0.0, 0.01, 0.0, -0.02, 0.0, 0.0, 0.0, 0.3, 0.0, -0.7,
+            ],
+            [0.0, 0.0, 0.0, -0.4, 0.0, 1.1, 0.0, 0.0, 0.0, -2.0, 0.0, 0.5],
+        ] {
+            let (phi, dphi, dpsi) = (y[3], y[9], y[11]);
+            let at = |n: NodeId| g.eval(n, &y, 0.0);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * h;
+            assert!(close(at(q[0][3]), h * phi.cos() * dpsi));
+            assert!(close(at(q[0][5]), -h * phi.cos() * dphi));
+            assert_eq!(at(q[0][4]), 0.0);
+            assert!(close(at(q[1][3]), at(q[0][3])));
+            assert!(close(at(q[1][5]), at(q[0][5])));
+            assert!(close(at(q[1][4]), h * phi.sin() * dphi));
+        }
+    }
+}
