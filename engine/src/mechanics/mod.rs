@@ -286,6 +286,46 @@ impl<'a> Assembly<'a> {
         }
     }
 
+    /// Displacement of the point `to` relative to the point `from` (each a body and body
+    /// coordinates), from their nominal relative position: `displacement(to) −
+    /// displacement(from)`. With [`Kinematics::Exact`] it is formed as
+    /// `(u_t + R_t r_t) − (u_f + R_f r_f) − (r_t − r_f)`, the two nominal offsets in one
+    /// constant (one sum fewer per component than subtracting each from its point).
+    pub fn relative_displacement(
+        &mut self,
+        from: (BodyRef, [f64; 3]),
+        to: (BodyRef, [f64; 3]),
+    ) -> [NodeId; 3] {
+        if self.kinematics == Kinematics::Linear {
+            let dt = self.displacement(to.0, to.1);
+            let df = self.displacement(from.0, from.1);
+            return std::array::from_fn(|k| self.g.sub(dt[k], df[k]));
+        }
+        // a point's position u + R r (none for the ground, which does not move), and its
+        // nominal position r (0 for the ground)
+        let mut position = |b: BodyRef, r: [f64; 3]| -> Option<[NodeId; 3]> {
+            let BodyRef::Body(id) = b else { return None };
+            let u = self.suspended[id.index()].pos;
+            let rho = self.rotated(id, r);
+            Some(std::array::from_fn(|k| self.g.add(u[k], rho[k])))
+        };
+        let (pt, pf) = (position(to.0, to.1), position(from.0, from.1));
+        let nominal = |p: &Option<[NodeId; 3]>, r: [f64; 3], k: usize| {
+            if p.is_some() { r[k] } else { 0.0 }
+        };
+        std::array::from_fn(|k| {
+            let c = nominal(&pt, to.1, k) - nominal(&pf, from.1, k);
+            let moved = match (pt, pf) {
+                (Some(t), Some(f)) => self.g.sub(t[k], f[k]),
+                (Some(t), None) => t[k],
+                (None, Some(f)) => self.g.neg(f[k]),
+                (None, None) => self.g.zero(),
+            };
+            let c = self.g.constant(-c);
+            self.g.add(moved, c)
+        })
+    }
+
     /// Velocity of the point at body coordinates `r` (relative to the track frame).
     pub fn velocity(&mut self, b: BodyRef, r: [f64; 3]) -> [NodeId; 3] {
         match b {

@@ -136,11 +136,9 @@ pub(crate) fn relative_motion(
     from: Attachment,
     to: Attachment,
 ) -> ([NodeId; 3], [NodeId; 3]) {
-    let dt = asm.displacement(to.body, to.r);
-    let df = asm.displacement(from.body, from.r);
+    let d = asm.relative_displacement((from.body, from.r), (to.body, to.r));
     let vt = asm.velocity(to.body, to.r);
     let vf = asm.velocity(from.body, from.r);
-    let d = std::array::from_fn(|k| asm.g.sub(dt[k], df[k]));
     let v = std::array::from_fn(|k| asm.g.sub(vt[k], vf[k]));
     (d, v)
 }
