@@ -34,5 +34,8 @@ fn main() {
         m.eval_rhs(&mut data, black_box(t), black_box(&y), &mut f);
         sum += f[0];
     }
-    println!("{kinematics:?}: {n} right-hand sides ({sum:e})");
+    println!(
+        "{kinematics:?}: {n} right-hand sides ({sum:e}) of a tape of {} instructions",
+        m.rhs_tape.len()
+    );
 }
