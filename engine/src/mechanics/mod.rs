@@ -491,7 +491,24 @@ impl<'a> Assembly<'a> {
             // the moment R r × f about the centre of gravity; on the angles by virtual work,
             // Gᵀ of the body's summed moments ([`Self::finish`])
             let rho = self.rotated(id, r);
-            let moment = cross_nodes(self.g, rho, f);
+            // a reaction (every component negated, as `apply_pair` gives one of its bodies):
+            // the moment of the force before the sign, negated, which folds into its
+            // differences (−(a − b) = b − a), so that no negation is evaluated
+            let unsigned: Option<Vec<NodeId>> = f
+                .iter()
+                .map(|&x| match *self.g.node(x) {
+                    Node::Unary(UnOp::Neg, y) => Some(y),
+                    _ if self.g.is_const(x, 0.0) => Some(x),
+                    _ => None,
+                })
+                .collect();
+            let moment = match unsigned {
+                Some(u) => {
+                    let m = cross_nodes(self.g, rho, [u[0], u[1], u[2]]);
+                    m.map(|mk| self.g.neg(mk))
+                }
+                None => cross_nodes(self.g, rho, f),
+            };
             for (k, mk) in moment.into_iter().enumerate() {
                 self.moments[id.index()][k].push(mk);
             }
