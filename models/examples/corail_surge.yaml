@@ -234,7 +234,7 @@ simulation:
   output_rate: 200
   # DOPRI5 (explicit) at rtol 1e-4: its analyses as close to a BDF rtol-1e-7 reference as
   # BDF's at rtol 1e-5 (PSD band power within 0.9 % in each of 19 runs, W_z 0.02 %, N_MV
-  # 0.2 %; README, performance), ~85x faster than real time against BDF's ~48x. The model is
+  # 0.2 %; README, performance), ~160x faster than real time against BDF's ~80x. The model is
   # only mildly stiff (spectral radius ~1.1e3 1/s: the wheelset roll modes on the contact
   # stiffness, 170-180 Hz), so the explicit steps (~26 700) are few; BDF, whose steps these
   # modes limit at any tolerance, needs ~80 000. Stiffer variants of this model (flange
