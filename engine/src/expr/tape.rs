@@ -1,10 +1,11 @@
 //! Flat evaluation tapes compiled from the graph.
 //!
 //! A [`Tape`] evaluates a fixed list of output nodes. It holds only the nodes those outputs
-//! reach, in topological order, each writing one slot of a value buffer; constants are
-//! written once at creation. Evaluation allocates nothing: the caller owns a [`TapeBuffer`]
-//! (one per thread or per run). External function calls are evaluated once per tape run and
-//! write their outputs (and partials, if the tape uses any) into a block of slots.
+//! reach, each writing one slot of a value buffer, in runs of one opcode ([`super::runs`]);
+//! constants are written once at creation. Evaluation allocates nothing: the caller owns a
+//! [`TapeBuffer`] (one per thread or per run). External function calls are evaluated once
+//! per tape run and write their outputs (and partials, if the tape uses any) into a block of
+//! slots.
 
 use std::sync::Arc;
 
@@ -14,17 +15,14 @@ use super::graph::{
 };
 use super::runs::{Item, Op, Program};
 
-/// One tape instruction. The four arithmetic operators (most of every tape) and negation
-/// have their own variants, so evaluation dispatches once per instruction; the variants stay
-/// small (argument lists and table quantities live in side arrays) to keep the tape dense.
+/// One tape instruction as the tape is built. The arithmetic kinds (most of every tape) are
+/// evaluated in runs of one opcode ([`super::runs`]); the rarer ones ([`Other`]) one by one.
+/// The variants stay small (argument lists and table quantities live in side arrays).
 #[derive(Debug, Clone, Copy)]
 enum Instr {
     Var {
         dst: u32,
         index: u32,
-    },
-    Time {
-        dst: u32,
     },
     Add {
         dst: u32,
@@ -86,26 +84,37 @@ enum Instr {
         c: u32,
         d: u32,
     },
-    Unary {
-        op: UnOp,
-        dst: u32,
-        a: u32,
-    },
     /// The sine and the cosine of one argument, into `dst` and `dst + 1` (every rotated
     /// body needs both of each of its angles).
     SinCos {
         dst: u32,
         a: u32,
     },
-    Binary {
-        op: BinOp,
-        dst: u32,
-        a: u32,
-        b: u32,
-    },
     Select {
         dst: u32,
         c: u32,
+        a: u32,
+        b: u32,
+    },
+    /// The rarer kinds, each dispatched on its own.
+    Other(Other),
+}
+
+/// The instructions not evaluated in runs of one opcode: functions other than the four
+/// operators, tables and external calls.
+#[derive(Debug, Clone, Copy)]
+enum Other {
+    Unary {
+        op: UnOp,
+        dst: u32,
+        a: u32,
+    },
+    Time {
+        dst: u32,
+    },
+    Binary {
+        op: BinOp,
+        dst: u32,
         a: u32,
         b: u32,
     },
@@ -144,8 +153,8 @@ pub struct Tape {
     /// Instructions whose values depend on time only (prescribed track inputs): skipped
     /// when the tape runs again at the same time, as an implicit solver's Newton iterations
     /// do.
-    time_instrs: Program<Instr>,
-    instrs: Program<Instr>,
+    time_instrs: Program<Other>,
+    instrs: Program<Other>,
     /// Initial slot values (constants filled in).
     init: Vec<f64>,
     outputs: Vec<u32>,
@@ -272,7 +281,7 @@ impl Tape {
                 }
                 Node::Time => {
                     let dst = new_slot(&mut init, 0.0);
-                    target.push(Instr::Time { dst });
+                    target.push(Instr::Other(Other::Time { dst }));
                     dst
                 }
                 Node::Unary(UnOp::Sin | UnOp::Cos, x)
@@ -290,7 +299,7 @@ impl Tape {
                     let dst = new_slot(&mut init, 0.0);
                     target.push(match op {
                         UnOp::Neg => Instr::Neg { dst, a },
-                        _ => Instr::Unary { op: *op, dst, a },
+                        _ => Instr::Other(Other::Unary { op: *op, dst, a }),
                     });
                     dst
                 }
@@ -302,7 +311,7 @@ impl Tape {
                         BinOp::Sub => Instr::Sub { dst, a, b },
                         BinOp::Mul => Instr::Mul { dst, a, b },
                         BinOp::Div => Instr::Div { dst, a, b },
-                        _ => Instr::Binary { op: *op, dst, a, b },
+                        _ => Instr::Other(Other::Binary { op: *op, dst, a, b }),
                     });
                     dst
                 }
@@ -321,12 +330,12 @@ impl Tape {
                     let uses = &table_uses[&(t.0, *a)];
                     if uses.len() == 1 {
                         let dst = new_slot(&mut init, 0.0);
-                        target.push(Instr::Table {
+                        target.push(Instr::Other(Other::Table {
                             table: ti,
                             kind: *kind,
                             dst,
                             a: arg,
-                        });
+                        }));
                         dst
                     } else {
                         // every quantity of this table at this argument, in one instruction
@@ -339,13 +348,13 @@ impl Tape {
                             kinds.push(*ku);
                             slot_of[u] = new_slot(&mut init, 0.0);
                         }
-                        target.push(Instr::TableGroup {
+                        target.push(Instr::Other(Other::TableGroup {
                             table: ti,
                             a: arg,
                             dst,
                             k,
                             n: index(uses.len()),
-                        });
+                        }));
                         slot_of[i]
                     }
                 }
@@ -376,14 +385,14 @@ impl Tape {
                             }
                             call_rows.extend(mask);
                         }
-                        target.push(Instr::Call {
+                        target.push(Instr::Other(Other::Call {
                             func: fi,
                             args,
                             nargs: index(site.args.len()),
                             dst,
                             jac,
                             rows,
-                        });
+                        }));
                         call_block.insert(*c, dst);
                         dst
                     };
@@ -473,7 +482,7 @@ impl Tape {
     }
 
     fn exec_in<S: Slots + ?Sized>(
-        prog: &Program<Instr>,
+        prog: &Program<Other>,
         tape: &Tape,
         v: &mut S,
         call_in: &mut [f64],
@@ -560,7 +569,7 @@ impl Tape {
                 }
                 Op::Other => {
                     for ins in take(&prog.other, &mut ko, n) {
-                        Self::exec_one(ins, tape, v, call_in, y, t);
+                        Self::exec_one(ins, tape, v, call_in, t);
                     }
                 }
             }
@@ -569,94 +578,61 @@ impl Tape {
 
     /// One instruction of any kind (those of [`Op::Other`]).
     fn exec_one<S: Slots + ?Sized>(
-        ins: &Instr,
+        ins: &Other,
         tape: &Tape,
         v: &mut S,
         call_in: &mut [f64],
-        y: &[f64],
         t: f64,
     ) {
-        {
-            match *ins {
-                Instr::Var { dst, index } => v.set(dst, y[index as usize]),
-                Instr::Time { dst } => v.set(dst, t),
-                Instr::Add { dst, a, b } => v.set(dst, v.get(a) + v.get(b)),
-                Instr::Sub { dst, a, b } => v.set(dst, v.get(a) - v.get(b)),
-                Instr::Mul { dst, a, b } => v.set(dst, v.get(a) * v.get(b)),
-                Instr::Div { dst, a, b } => v.set(dst, v.get(a) / v.get(b)),
-                Instr::Neg { dst, a } => v.set(dst, -v.get(a)),
-                Instr::MulAdd { dst, a, b, c } => {
-                    v.set(dst, v.get(a) * v.get(b) + v.get(c));
+        match *ins {
+            Other::Time { dst } => v.set(dst, t),
+            Other::Unary { op, dst, a } => v.set(dst, eval_unary(op, v.get(a))),
+            Other::Binary { op, dst, a, b } => {
+                v.set(dst, eval_binary(op, v.get(a), v.get(b)));
+            }
+            Other::Table {
+                table,
+                kind,
+                dst,
+                a,
+            } => v.set(dst, tape.tables[table as usize].eval(v.get(a), kind)),
+            Other::TableGroup {
+                table,
+                a,
+                dst,
+                k,
+                n,
+            } => {
+                let x = v.get(a);
+                let (d, n, k) = (dst as usize, n as usize, k as usize);
+                tape.tables[table as usize].eval_kinds(
+                    x,
+                    &tape.kinds[k..k + n],
+                    &mut v.all()[d..d + n],
+                );
+            }
+            Other::Call {
+                func,
+                args,
+                nargs,
+                dst,
+                jac,
+                rows,
+            } => {
+                let f = &tape.funcs[func as usize];
+                let n_in = nargs as usize;
+                let n_out = f.n_out();
+                let args = &tape.call_args[args as usize..args as usize + n_in];
+                for (x, a) in call_in.iter_mut().zip(args) {
+                    *x = v.get(*a);
                 }
-                Instr::MulSub { dst, a, b, c } => {
-                    v.set(dst, v.get(a) * v.get(b) - v.get(c));
-                }
-                Instr::SubMul { dst, a, b, c } => {
-                    v.set(dst, v.get(c) - v.get(a) * v.get(b));
-                }
-                Instr::MulMulAdd { dst, a, b, c, d } => {
-                    v.set(dst, v.get(a) * v.get(b) + v.get(c) * v.get(d));
-                }
-                Instr::MulMulSub { dst, a, b, c, d } => {
-                    v.set(dst, v.get(a) * v.get(b) - v.get(c) * v.get(d));
-                }
-                Instr::Unary { op, dst, a } => v.set(dst, eval_unary(op, v.get(a))),
-                Instr::SinCos { dst, a } => {
-                    let (sin, cos) = sin_cos(v.get(a));
-                    v.set(dst, sin);
-                    v.set(dst + 1, cos);
-                }
-                Instr::Binary { op, dst, a, b } => {
-                    v.set(dst, eval_binary(op, v.get(a), v.get(b)));
-                }
-                Instr::Select { dst, c, a, b } => {
-                    let x = if v.get(c) > 0.0 { v.get(a) } else { v.get(b) };
-                    v.set(dst, x);
-                }
-                Instr::Table {
-                    table,
-                    kind,
-                    dst,
-                    a,
-                } => v.set(dst, tape.tables[table as usize].eval(v.get(a), kind)),
-                Instr::TableGroup {
-                    table,
-                    a,
-                    dst,
-                    k,
-                    n,
-                } => {
-                    let x = v.get(a);
-                    let (d, n, k) = (dst as usize, n as usize, k as usize);
-                    tape.tables[table as usize].eval_kinds(
-                        x,
-                        &tape.kinds[k..k + n],
-                        &mut v.all()[d..d + n],
-                    );
-                }
-                Instr::Call {
-                    func,
-                    args,
-                    nargs,
-                    dst,
-                    jac,
-                    rows,
-                } => {
-                    let f = &tape.funcs[func as usize];
-                    let n_in = nargs as usize;
-                    let n_out = f.n_out();
-                    let args = &tape.call_args[args as usize..args as usize + n_in];
-                    for (x, a) in call_in.iter_mut().zip(args) {
-                        *x = v.get(*a);
-                    }
-                    let d = dst as usize;
-                    let (outs, rest) = v.all()[d..].split_at_mut(n_out);
-                    if jac {
-                        let rows = &tape.call_rows[rows as usize..rows as usize + n_out];
-                        f.eval_rows(&call_in[..n_in], outs, &mut rest[..n_out * n_in], rows);
-                    } else {
-                        f.eval(&call_in[..n_in], outs, None);
-                    }
+                let d = dst as usize;
+                let (outs, rest) = v.all()[d..].split_at_mut(n_out);
+                if jac {
+                    let rows = &tape.call_rows[rows as usize..rows as usize + n_out];
+                    f.eval_rows(&call_in[..n_in], outs, &mut rest[..n_out * n_in], rows);
+                } else {
+                    f.eval(&call_in[..n_in], outs, None);
                 }
             }
         }
@@ -714,7 +690,7 @@ macro_rules! fixed_lengths {
     ($($n:literal)*) => {
         const FIXED_LENGTHS: &[usize] = &[$($n),*];
 
-        fn exec_sized(prog: &Program<Instr>, tape: &Tape, buf: &mut TapeBuffer, y: &[f64], t: f64) {
+        fn exec_sized(prog: &Program<Other>, tape: &Tape, buf: &mut TapeBuffer, y: &[f64], t: f64) {
             let args = &mut buf.args;
             match buf.slots.len() {
                 $($n => {
@@ -737,7 +713,7 @@ fn padded_len(n: usize) -> usize {
 
 impl Instr {
     /// The instruction as the scheduler of runs sees it.
-    fn item(self, funcs: &[Arc<dyn ExternalFn>], call_args: &[u32]) -> Item<Instr> {
+    fn item(self, funcs: &[Arc<dyn ExternalFn>], call_args: &[u32]) -> Item<Other> {
         let (r, nr) = self.reads();
         let mut reads = r[..nr].to_vec();
         let arith = |op: Op, operands: [u32; 5], dst: u32| Item {
@@ -764,38 +740,34 @@ impl Instr {
             Instr::Select { dst, c, a, b } => arith(Op::Select, [dst, c, a, b, 0], dst),
             Instr::MulMulAdd { dst, a, b, c, d } => arith(Op::MulMulAdd, [dst, a, b, c, d], dst),
             Instr::MulMulSub { dst, a, b, c, d } => arith(Op::MulMulSub, [dst, a, b, c, d], dst),
-            Instr::Time { dst }
-            | Instr::Unary { dst, .. }
-            | Instr::Binary { dst, .. }
-            | Instr::Table { dst, .. } => Item {
-                other: Some(self),
-                ..arith(Op::Other, [0; 5], dst)
-            },
-            Instr::TableGroup { dst, n, .. } => Item {
-                op: Op::Other,
-                operands: [0; 5],
-                other: Some(self),
-                reads,
-                writes: dst..dst + n,
-            },
-            Instr::Call {
-                func,
-                args,
-                nargs,
-                dst,
-                jac,
-                ..
-            } => {
-                let f = &funcs[func as usize];
-                let (n_in, n_out) = (f.n_in(), f.n_out());
-                let size = n_out + if jac { n_out * n_in } else { 0 };
-                reads.extend_from_slice(&call_args[args as usize..(args + nargs) as usize]);
+            Instr::Other(o) => {
+                let (dst, size) = match o {
+                    Other::Time { dst }
+                    | Other::Unary { dst, .. }
+                    | Other::Binary { dst, .. }
+                    | Other::Table { dst, .. } => (dst, 1),
+                    Other::TableGroup { dst, n, .. } => (dst, n),
+                    Other::Call {
+                        func,
+                        args,
+                        nargs,
+                        dst,
+                        jac,
+                        ..
+                    } => {
+                        let f = &funcs[func as usize];
+                        let (n_in, n_out) = (f.n_in(), f.n_out());
+                        let size = n_out + if jac { n_out * n_in } else { 0 };
+                        reads.extend_from_slice(&call_args[args as usize..(args + nargs) as usize]);
+                        (dst, u32::try_from(size).expect("call block fits u32"))
+                    }
+                };
                 Item {
                     op: Op::Other,
                     operands: [0; 5],
-                    other: Some(self),
+                    other: Some(o),
                     reads,
-                    writes: dst..dst + u32::try_from(size).expect("call block fits u32"),
+                    writes: dst..dst + size,
                 }
             }
         }
@@ -804,17 +776,19 @@ impl Instr {
     /// The slots this instruction reads (call arguments are in the tape's side array).
     fn reads(&self) -> ([u32; 4], usize) {
         match *self {
-            Instr::Var { .. } | Instr::Time { .. } | Instr::Call { .. } => ([0; 4], 0),
+            Instr::Var { .. } | Instr::Other(Other::Time { .. } | Other::Call { .. }) => {
+                ([0; 4], 0)
+            }
             Instr::Neg { a, .. }
-            | Instr::Unary { a, .. }
             | Instr::SinCos { a, .. }
-            | Instr::Table { a, .. }
-            | Instr::TableGroup { a, .. } => ([a, 0, 0, 0], 1),
+            | Instr::Other(
+                Other::Unary { a, .. } | Other::Table { a, .. } | Other::TableGroup { a, .. },
+            ) => ([a, 0, 0, 0], 1),
             Instr::Add { a, b, .. }
             | Instr::Sub { a, b, .. }
             | Instr::Mul { a, b, .. }
             | Instr::Div { a, b, .. }
-            | Instr::Binary { a, b, .. } => ([a, b, 0, 0], 2),
+            | Instr::Other(Other::Binary { a, b, .. }) => ([a, b, 0, 0], 2),
             Instr::MulAdd { a, b, c, .. }
             | Instr::MulSub { a, b, c, .. }
             | Instr::SubMul { a, b, c, .. } => ([a, b, c, 0], 3),
