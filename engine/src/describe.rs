@@ -111,14 +111,16 @@ pub fn equations_text(model: &Model) -> String {
     s.push_str(&print_equations(&model.graph, &eqs, &var));
     let _ = writeln!(
         s,
-        "\nJacobian: {} x {} with {} non-zeros ({:.1}% dense); {} graph nodes, rhs tape {} instructions, Jacobian tape {} instructions",
+        "\nJacobian: {} x {} with {} non-zeros ({:.1}% dense); {} graph nodes, rhs tape {} instructions in {} runs, Jacobian tape {} instructions in {} runs",
         model.nstates(),
         model.nstates(),
         model.jac_pattern.nnz(),
         100.0 * model.jac_pattern.nnz() as f64 / (model.nstates() * model.nstates()).max(1) as f64,
         model.graph.len(),
         model.rhs_tape.len(),
-        model.jac_tape.len()
+        model.rhs_tape.runs(),
+        model.jac_tape.len(),
+        model.jac_tape.runs()
     );
     s
 }

@@ -462,6 +462,11 @@ impl Tape {
         self.len() == 0
     }
 
+    /// Number of runs of one opcode (the interpreter dispatches once per run).
+    pub fn runs(&self) -> usize {
+        self.time_instrs.runs.len() + self.instrs.runs.len()
+    }
+
     /// Evaluate all outputs at state `y` and time `t` into `out`.
     pub fn eval(&self, buf: &mut TapeBuffer, y: &[f64], t: f64, out: &mut [f64]) {
         self.run(buf, y, t);
