@@ -73,36 +73,18 @@ pub enum Kinematics {
     Linear,
 }
 
-/// A body's rotation matrix R (track frame from body frame) and the map G from its angle
-/// rates (φ̇, θ̇, ψ̇) to its angular velocity in the track frame, as graph nodes; G's
-/// entries as sign (0 for a zero entry) and magnitude.
+/// A body's rotation matrix R (track frame from body frame) and the entries of the map G
+/// from its angle rates (φ̇, θ̇, ψ̇) to its angular velocity in the track frame, as graph
+/// nodes: G's columns are (cψ cθ, sψ cθ, −sθ), (−sψ, cψ, 0) and (0, 0, 1).
 #[derive(Debug, Clone, Copy)]
 struct Orientation {
     r: [[NodeId; 3]; 3],
-    g: [[(f64, NodeId); 3]; 3],
-}
-
-/// Σ s_k a_k b_k for signs s_k ∈ {−1, 0, 1}: products summed as sums and differences.
-fn signed_sum(g: &mut Graph, terms: &[(f64, NodeId, NodeId)]) -> NodeId {
-    let mut acc: Option<(f64, NodeId)> = None;
-    for &(s, a, b) in terms {
-        if s == 0.0 {
-            continue;
-        }
-        let p = g.mul(a, b);
-        acc = Some(match acc {
-            None => (s, p),
-            Some((1.0, x)) if s > 0.0 => (1.0, g.add(x, p)),
-            Some((1.0, x)) => (1.0, g.sub(x, p)),
-            Some((_, x)) if s > 0.0 => (1.0, g.sub(p, x)),
-            Some((_, x)) => (-1.0, g.add(x, p)),
-        });
-    }
-    match acc {
-        None => g.zero(),
-        Some((1.0, x)) => x,
-        Some((_, x)) => g.neg(x),
-    }
+    /// cψ cθ, sψ cθ, sθ, cψ, sψ.
+    cpct: NodeId,
+    spct: NodeId,
+    st: NodeId,
+    cp: NodeId,
+    sp: NodeId,
 }
 
 /// The motion of one body's six coordinates as graph nodes.
@@ -301,28 +283,21 @@ impl<'a> Assembly<'a> {
             let df = self.displacement(from.0, from.1);
             return std::array::from_fn(|k| self.g.sub(dt[k], df[k]));
         }
-        // a point's position u + R r (none for the ground, which does not move), and its
-        // nominal position r (0 for the ground)
-        let mut position = |b: BodyRef, r: [f64; 3]| -> Option<[NodeId; 3]> {
-            let BodyRef::Body(id) = b else { return None };
+        // a point's position u + R r and its nominal position r (0 and 0 for the ground,
+        // which does not move: the graph folds the zeros away)
+        let mut position = |b: BodyRef, r: [f64; 3]| -> ([NodeId; 3], [f64; 3]) {
+            let BodyRef::Body(id) = b else {
+                return (self.zero3(), [0.0; 3]);
+            };
             let u = self.suspended[id.index()].pos;
             let rho = self.rotated(id, r);
-            Some(std::array::from_fn(|k| self.g.add(u[k], rho[k])))
+            (std::array::from_fn(|k| self.g.add(u[k], rho[k])), r)
         };
-        let (pt, pf) = (position(to.0, to.1), position(from.0, from.1));
-        let nominal = |p: &Option<[NodeId; 3]>, r: [f64; 3], k: usize| {
-            if p.is_some() { r[k] } else { 0.0 }
-        };
+        let ((pt, rt), (pf, rf)) = (position(to.0, to.1), position(from.0, from.1));
         std::array::from_fn(|k| {
-            let c = nominal(&pt, to.1, k) - nominal(&pf, from.1, k);
-            let moved = match (pt, pf) {
-                (Some(t), Some(f)) => self.g.sub(t[k], f[k]),
-                (Some(t), None) => t[k],
-                (None, Some(f)) => self.g.neg(f[k]),
-                (None, None) => self.g.zero(),
-            };
-            let c = self.g.constant(-c);
-            self.g.add(moved, c)
+            let moved = self.g.sub(pt[k], pf[k]);
+            let nominal = self.g.constant(rf[k] - rt[k]);
+            self.g.add(moved, nominal)
         })
     }
 
@@ -395,16 +370,14 @@ impl<'a> Assembly<'a> {
             [spct, g.add(spst_sf, cpcf), g.sub(spst_cf, cpsf)],
             [g.neg(st), ctsf, ctcf],
         ];
-        // ω = φ̇ Rz Ry x̂ + θ̇ Rz ŷ + ψ̇ ẑ: columns (cψ cθ, sψ cθ, −sθ), (−sψ, cψ, 0), (0, 0, 1);
-        // its non-zero entries kept with their signs, so that products with them are
-        // summed as differences, not negated
-        let (zero, one) = (g.zero(), g.one());
-        let gm = [
-            [(1.0, cpct), (-1.0, sp), (0.0, zero)],
-            [(1.0, spct), (1.0, cp), (0.0, zero)],
-            [(-1.0, st), (0.0, zero), (1.0, one)],
-        ];
-        let o = Orientation { r, g: gm };
+        let o = Orientation {
+            r,
+            cpct,
+            spct,
+            st,
+            cp,
+            sp,
+        };
         self.orientation[id.index()] = Some(o);
         o
     }
@@ -424,26 +397,29 @@ impl<'a> Assembly<'a> {
         })
     }
 
-    /// The angular velocity in the track frame, G (φ̇, θ̇, ψ̇).
+    /// The angular velocity in the track frame, ω = G (φ̇, θ̇, ψ̇) = φ̇ Rz Ry x̂ + θ̇ Rz ŷ + ψ̇ ẑ
+    /// (G's negative entries as differences, not negations).
     fn omega(&mut self, id: BodyId) -> [NodeId; 3] {
         let o = self.orientation_of(id);
-        let v = self.suspended[id.index()].vel;
-        std::array::from_fn(|i| {
-            let t: [(f64, NodeId, NodeId); 3] =
-                std::array::from_fn(|j| (o.g[i][j].0, o.g[i][j].1, v[3 + j]));
-            signed_sum(self.g, &t)
-        })
+        let [dphi, dtheta, dpsi] = [3, 4, 5].map(|k| self.suspended[id.index()].vel[k]);
+        let g = &mut *self.g;
+        let mut mul = |a: NodeId, b: NodeId| g.mul(a, b);
+        let (a, b) = (mul(o.cpct, dphi), mul(o.sp, dtheta));
+        let (c, d) = (mul(o.spct, dphi), mul(o.cp, dtheta));
+        let e = mul(o.st, dphi);
+        [g.sub(a, b), g.add(c, d), g.sub(dpsi, e)]
     }
 
     /// A moment about the centre of gravity (track frame) as generalised forces on the
     /// angles: Gᵀ m.
     fn on_angles(&mut self, id: BodyId, m: [NodeId; 3]) -> [NodeId; 3] {
         let o = self.orientation_of(id);
-        std::array::from_fn(|j| {
-            let t: [(f64, NodeId, NodeId); 3] =
-                std::array::from_fn(|i| (o.g[i][j].0, o.g[i][j].1, m[i]));
-            signed_sum(self.g, &t)
-        })
+        let g = &mut *self.g;
+        let mut mul = |a: NodeId, b: NodeId| g.mul(a, b);
+        let (a, b, c) = (mul(o.cpct, m[0]), mul(o.spct, m[1]), mul(o.st, m[2]));
+        let (d, e) = (mul(o.cp, m[1]), mul(o.sp, m[0]));
+        let ab = g.add(a, b);
+        [g.sub(ab, c), g.sub(d, e), m[2]]
     }
 
     /// The gyroscopic moment of a body spinning at Ω about its own lateral axis with
@@ -483,37 +459,37 @@ impl<'a> Assembly<'a> {
 
     /// Apply force `f` (track-frame components) at body coordinates `r`.
     pub fn apply_force(&mut self, b: BodyRef, r: [f64; 3], f: [NodeId; 3]) {
+        self.apply_signed_force(b, r, f, false);
+    }
+
+    /// Apply the reaction `−f` at body coordinates `r` (an element's force on its `to`
+    /// body).
+    pub fn apply_reaction(&mut self, b: BodyRef, r: [f64; 3], f: [NodeId; 3]) {
+        self.apply_signed_force(b, r, f, true);
+    }
+
+    /// `f`, or `−f` if `negate`, at body coordinates `r`.
+    fn apply_signed_force(&mut self, b: BodyRef, r: [f64; 3], f: [NodeId; 3], negate: bool) {
         let BodyRef::Body(id) = b else { return };
+        let signed = |g: &mut Graph, x: NodeId| if negate { g.neg(x) } else { x };
         for (k, fk) in f.into_iter().enumerate() {
+            let fk = signed(self.g, fk);
             self.forces[id.index()][k].push(fk);
         }
         if self.kinematics == Kinematics::Exact {
             // the moment R r × f about the centre of gravity; on the angles by virtual work,
-            // Gᵀ of the body's summed moments ([`Self::finish`])
+            // Gᵀ of the body's summed moments ([`Self::finish`]). A reaction's moment is
+            // that of f negated, which folds into its differences (−(a − b) = b − a): no
+            // negation is evaluated
             let rho = self.rotated(id, r);
-            // a reaction (every component negated, as `apply_pair` gives one of its bodies):
-            // the moment of the force before the sign, negated, which folds into its
-            // differences (−(a − b) = b − a), so that no negation is evaluated
-            let unsigned: Option<Vec<NodeId>> = f
-                .iter()
-                .map(|&x| match *self.g.node(x) {
-                    Node::Unary(UnOp::Neg, y) => Some(y),
-                    _ if self.g.is_const(x, 0.0) => Some(x),
-                    _ => None,
-                })
-                .collect();
-            let moment = match unsigned {
-                Some(u) => {
-                    let m = cross_nodes(self.g, rho, [u[0], u[1], u[2]]);
-                    m.map(|mk| self.g.neg(mk))
-                }
-                None => cross_nodes(self.g, rho, f),
-            };
+            let moment = cross_nodes(self.g, rho, f);
             for (k, mk) in moment.into_iter().enumerate() {
+                let mk = signed(self.g, mk);
                 self.moments[id.index()][k].push(mk);
             }
         } else {
             // moment r × f
+            let f = f.map(|x| signed(self.g, x));
             let m = [
                 self.g.linear_combination(&[(r[1], f[2]), (-r[2], f[1])]),
                 self.g.linear_combination(&[(r[2], f[0]), (-r[0], f[2])]),

@@ -125,8 +125,7 @@ pub trait ForceElement: fmt::Debug + Send + Sync {
 
 /// Apply the tension-positive force vector `f` of an element: `−f` on `to`, `+f` on `from`.
 pub(crate) fn apply_pair(asm: &mut Assembly, from: Attachment, to: Attachment, f: [NodeId; 3]) {
-    let neg = [asm.g.neg(f[0]), asm.g.neg(f[1]), asm.g.neg(f[2])];
-    asm.apply_force(to.body, to.r, neg);
+    asm.apply_reaction(to.body, to.r, f);
     asm.apply_force(from.body, from.r, f);
 }
 
