@@ -12,6 +12,8 @@
 
 use std::fmt::Write as _;
 
+use crate::output::escape_markup;
+
 /// The page of `md`; `figure(src)` gives the SVG text of an image's source, or `None` (the
 /// image is then named in the page, not linked: the page loads nothing).
 pub fn render(md: &str, figure: &dyn Fn(&str) -> Option<String>) -> String {
@@ -45,8 +47,8 @@ pub fn render(md: &str, figure: &dyn Fn(&str) -> Option<String>) -> String {
             let _ = writeln!(
                 body,
                 "<pre class=\"{}\"><code>{}</code></pre>",
-                esc(lang.trim()),
-                esc(&code)
+                escape_markup(lang.trim()),
+                escape_markup(&code)
             );
             continue;
         }
@@ -67,15 +69,15 @@ pub fn render(md: &str, figure: &dyn Fn(&str) -> Option<String>) -> String {
                         body,
                         "<figure>{}<figcaption>{}</figcaption></figure>",
                         unique_ids(&svg, figures),
-                        esc(alt)
+                        escape_markup(alt)
                     );
                 }
                 None => {
                     let _ = writeln!(
                         body,
                         "<p class=\"missing\">Figure not available: {} ({})</p>",
-                        esc(alt),
-                        esc(src)
+                        escape_markup(alt),
+                        escape_markup(src)
                     );
                 }
             }
@@ -141,7 +143,7 @@ pub fn render(md: &str, figure: &dyn Fn(&str) -> Option<String>) -> String {
     let _ = write!(
         page,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>{}</title>\n<style>\n{STYLE}</style>\n</head>\n<body>\n",
-        esc(&title)
+        escape_markup(&title)
     );
     // the contents of the sections after the title (before everything if there is none)
     let mut nav = String::new();
@@ -255,7 +257,7 @@ fn inline(s: &str) -> String {
         if let Some(r) = rest.strip_prefix('`')
             && let Some((code, after)) = r.split_once('`')
         {
-            let _ = write!(out, "<code>{}</code>", esc(code));
+            let _ = write!(out, "<code>{}</code>", escape_markup(code));
             rest = after;
             continue;
         }
@@ -275,14 +277,14 @@ fn inline(s: &str) -> String {
             let _ = write!(
                 out,
                 "<a href=\"{}\">{}</a>",
-                esc(href).replace('"', "&quot;"),
+                escape_markup(href).replace('"', "&quot;"),
                 inline(text)
             );
             rest = after;
             continue;
         }
         let c = rest.chars().next().expect("rest is not empty");
-        out.push_str(&esc(&c.to_string()));
+        out.push_str(&escape_markup(&c.to_string()));
         rest = &rest[c.len_utf8()..];
     }
     out
@@ -297,12 +299,6 @@ fn unique_ids(svg: &str, k: usize) -> String {
     };
     svg.replace("id=\"plotclip\"", &format!("id=\"plotclip{k}\""))
         .replace("url(#plotclip)", &format!("url(#plotclip{k})"))
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 #[cfg(test)]

@@ -83,6 +83,10 @@ impl<I> Default for Program<I> {
 }
 
 impl<I> Program<I> {
+    pub fn is_empty(&self) -> bool {
+        self.runs.is_empty()
+    }
+
     /// Number of instructions.
     pub fn len(&self) -> usize {
         self.one.len() + self.two.len() + self.three.len() + self.four.len() + self.other.len()

@@ -367,7 +367,7 @@ impl Tape {
                         b
                     } else {
                         let jac = call_needs_jac[c];
-                        let size = n_out + if jac { n_out * n_in } else { 0 };
+                        let size = call_block_size(f.as_ref(), jac);
                         let dst = index(init.len());
                         init.extend(std::iter::repeat_n(0.0, size));
                         let fi = *func_index.entry(site.func.0).or_insert_with(|| {
@@ -477,11 +477,11 @@ impl Tape {
 
     /// Evaluate, then read outputs one by one with [`Tape::output`].
     pub fn run(&self, buf: &mut TapeBuffer, y: &[f64], t: f64) {
-        if t.to_bits() != buf.time.to_bits() && self.time_instrs.len() > 0 {
+        if t.to_bits() != buf.time.to_bits() && !self.time_instrs.is_empty() {
             exec_sized(&self.time_instrs, self, buf, y, t);
             buf.time = t;
         }
-        if self.instrs.len() > 0 {
+        if !self.instrs.is_empty() {
             exec_sized(&self.instrs, self, buf, y, t);
         }
     }
@@ -649,6 +649,11 @@ impl Tape {
     }
 }
 
+/// The slots of an external call's block: its outputs, and its partials if the tape reads any.
+fn call_block_size(f: &dyn ExternalFn, jac: bool) -> usize {
+    f.n_out() * if jac { 1 + f.n_in() } else { 1 }
+}
+
 /// The value slots as the interpreter reads and writes them.
 trait Slots {
     fn get(&self, i: u32) -> f64;
@@ -760,9 +765,7 @@ impl Instr {
                         jac,
                         ..
                     } => {
-                        let f = &funcs[func as usize];
-                        let (n_in, n_out) = (f.n_in(), f.n_out());
-                        let size = n_out + if jac { n_out * n_in } else { 0 };
+                        let size = call_block_size(funcs[func as usize].as_ref(), jac);
                         reads.extend_from_slice(&call_args[args as usize..(args + nargs) as usize]);
                         (dst, u32::try_from(size).expect("call block fits u32"))
                     }

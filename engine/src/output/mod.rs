@@ -152,6 +152,13 @@ pub fn write_csv(path: &Path, header: &[String], columns: &[&[f64]]) -> Result<(
     write_atomic(path, csv_string(header, columns).as_bytes())
 }
 
+/// `s` with `&`, `<` and `>` escaped, for text in SVG and HTML.
+pub(crate) fn escape_markup(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

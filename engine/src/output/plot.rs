@@ -18,6 +18,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::escape_markup;
 use crate::diag::Error;
 
 /// How a series is drawn.
@@ -341,7 +342,7 @@ impl Plot {
             s,
             r#"<text x="{:.1}" y="22" text-anchor="middle" font-size="{FONT_TITLE}" font-weight="bold">{}</text>"#,
             ml + pw / 2.0,
-            esc(&self.title)
+            escape_markup(&self.title)
         );
         // shaded intervals under everything else
         for sh in &self.shades {
@@ -380,7 +381,7 @@ impl Plot {
                 r#"<text x="{:.2}" y="{:.2}" text-anchor="middle">{}</text>"#,
                 frame.px(*v),
                 mt + ph + 20.0,
-                esc(text)
+                escape_markup(text)
             );
         }
         for (v, major) in frame.ya.ticks() {
@@ -403,7 +404,7 @@ impl Plot {
                 r#"<text x="{:.2}" y="{:.2}" text-anchor="end">{}</text>"#,
                 ml - 9.0,
                 frame.py(v) + 4.0,
-                esc(&text)
+                escape_markup(&text)
             );
         }
         for (r, text) in &shade_texts {
@@ -416,7 +417,7 @@ impl Plot {
                 r.h,
                 r.x + 0.5 * r.w,
                 r.y + r.h - 3.5,
-                esc(text)
+                escape_markup(text)
             );
         }
         // the second x axis on top
@@ -436,7 +437,7 @@ impl Plot {
                     r#"<line x1="{x:.2}" y1="{mt}" x2="{x:.2}" y2="{:.2}" stroke="black"/><text x="{x:.2}" y="{:.2}" text-anchor="middle">{}</text>"#,
                     mt - 6.0,
                     mt - 10.0,
-                    esc(&text)
+                    escape_markup(&text)
                 );
             }
             let _ = write!(
@@ -444,7 +445,7 @@ impl Plot {
                 r#"<text x="{:.2}" y="{:.2}" text-anchor="middle">{}</text>"#,
                 ml + pw / 2.0,
                 mt - 30.0,
-                esc(&x2.label)
+                escape_markup(&x2.label)
             );
         }
         let _ = write!(
@@ -452,13 +453,13 @@ impl Plot {
             r#"<text x="{:.2}" y="{:.2}" text-anchor="middle">{}</text>"#,
             ml + pw / 2.0,
             mt + ph + 42.0,
-            esc(&self.x_label)
+            escape_markup(&self.x_label)
         );
         let _ = write!(
             s,
             r#"<text transform="translate(18,{:.2}) rotate(-90)" text-anchor="middle">{}</text>"#,
             mt + ph / 2.0,
-            esc(&self.y_label)
+            escape_markup(&self.y_label)
         );
         // series and reference lines, clipped to the plot area
         let _ = write!(
@@ -548,7 +549,7 @@ impl Plot {
                 t.rect.x + 2.0,
                 t.rect.y + t.rect.h - 3.5,
                 t.color,
-                esc(&t.text)
+                escape_markup(&t.text)
             );
         }
         // legend: in a free corner, else in rows below the plot
@@ -1000,7 +1001,7 @@ fn legend_entry(s: &mut String, e: &LegendEntry, x: f64, y: f64) {
         s,
         r#"<text x="{:.2}" y="{y:.2}">{}</text>"#,
         x + 32.0,
-        esc(&e.label)
+        escape_markup(&e.label)
     );
 }
 
@@ -1288,12 +1289,6 @@ fn fmt_log_tick(m: f64, e: i32) -> String {
     } else {
         format!("{m}·10{sup}")
     }
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 #[cfg(test)]
