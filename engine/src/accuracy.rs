@@ -36,13 +36,8 @@ pub fn figures(res: &AnalysisResults) -> Vec<Figure> {
         if let Some(p) = s.peaks.first() {
             push(format!("{}: strongest PSD peak", s.name), "Hz", p.frequency);
         }
-        // RMS from the spectrum (trapezoids): the signal after the analysis' low-pass
-        let f = &s.psd.frequency;
-        let d = &s.psd.density;
-        let power: f64 = (1..f.len())
-            .map(|k| 0.5 * (d[k] + d[k - 1]) * (f[k] - f[k - 1]))
-            .sum();
-        push(format!("{}: RMS", s.name), "SI", power.sqrt());
+        // RMS from the spectrum: the signal after the analysis' low-pass
+        push(format!("{}: RMS", s.name), "SI", s.psd.total_power().sqrt());
     }
     for c in &res.comfort {
         if let Some(w) = c.wz_lateral {
